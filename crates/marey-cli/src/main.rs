@@ -1,0 +1,2 @@
+//! `marey`: the command line.
+fn main() {}

@@ -1,0 +1,7 @@
+//! Bindings: interp (to be written).
+
+use pyo3::prelude::*;
+
+pub fn register(_m: &Bound<'_, PyModule>) -> PyResult<()> {
+    Ok(())
+}

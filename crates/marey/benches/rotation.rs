@@ -1,0 +1,2 @@
+//! Rotation kernel benchmarks (filled in with the kernels).
+fn main() {}

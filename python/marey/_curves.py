@@ -1,0 +1,3 @@
+"""(to be written: curves)"""
+
+__all__: list[str] = []

@@ -1,0 +1,3 @@
+"""(to be written: interp)"""
+
+__all__: list[str] = []

@@ -1,0 +1,3 @@
+"""(to be written: rotation)"""
+
+__all__: list[str] = []
