@@ -112,7 +112,11 @@ impl std::error::Error for Error {}
 pub(crate) fn check_finite<T: Copy + Into<f64>>(what: &'static str, values: &[T]) -> Result<()> {
     match values.iter().position(|v| !(*v).into().is_finite()) {
         None => Ok(()),
-        Some(index) => Err(Error::NonFinite { what, index, value: values[index].into() }),
+        Some(index) => Err(Error::NonFinite {
+            what,
+            index,
+            value: values[index].into(),
+        }),
     }
 }
 
@@ -126,9 +130,17 @@ pub(crate) fn check_len(
     if found == expected || (broadcast && found == 1) {
         Ok(())
     } else if broadcast {
-        Err(Error::Length { what, expected: format!("1 or {expected}"), found })
+        Err(Error::Length {
+            what,
+            expected: format!("1 or {expected}"),
+            found,
+        })
     } else {
-        Err(Error::Length { what, expected: expected.to_string(), found })
+        Err(Error::Length {
+            what,
+            expected: expected.to_string(),
+            found,
+        })
     }
 }
 
@@ -139,7 +151,11 @@ pub(crate) fn check_finite_rows<T: Copy + Into<f64>, const N: usize>(
 ) -> Result<()> {
     for (index, row) in rows.iter().enumerate() {
         if let Some(v) = row.iter().find(|v| !(**v).into().is_finite()) {
-            return Err(Error::NonFinite { what, index, value: (*v).into() });
+            return Err(Error::NonFinite {
+                what,
+                index,
+                value: (*v).into(),
+            });
         }
     }
     Ok(())

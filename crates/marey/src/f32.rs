@@ -4,9 +4,7 @@
 
 /// The scalar type of this module.
 pub type Real = f32;
-pub use glam::{
-    Mat3, Mat4, Quat, Vec2, Vec3, Vec4,
-};
+pub use glam::{Mat3, Mat4, Quat, Vec2, Vec3, Vec4};
 
 /// Mathematical constants in [`Real`].
 pub(crate) use core::f32::consts;
