@@ -20,5 +20,5 @@ rm -rf build/wheels
 "$VENV/bin/pip" install -q --disable-pip-version-check --force-reinstall --no-deps build/wheels/marey-*.whl
 
 echo "== python: stubs, tests"
-(cd build && ../"$VENV/bin/python" -m mypy.stubtest marey._marey)
+(cd build && ../"$VENV/bin/python" -m mypy.stubtest marey._marey --allowlist ../python/stubtest-allowlist.txt)
 (cd build && ../"$VENV/bin/python" -m pytest ../tests/python -q -p no:cacheprovider)

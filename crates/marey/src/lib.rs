@@ -3,8 +3,8 @@
 //! A character-animation kinematics engine: rotations in every representation, animation curves,
 //! and (in later modules) hierarchies, inverse kinematics and skinning.
 //!
-//! Every algorithm is written once, in `src/real/`, and compiled twice: [`f64`] for analysis and
-//! exact comparison with references, [`f32`] for real-time use. The two modules have the same
+//! Every algorithm is written once, in `src/real/`, and compiled twice: [`f64`](mod@f64) for analysis and
+//! exact comparison with references, [`f32`](mod@f32) for real-time use. The two modules have the same
 //! items; `marey::f64::Quat` is `glam::DQuat`, `marey::f32::Quat` is `glam::Quat`.
 //!
 //! ## Conventions
@@ -35,6 +35,8 @@
 //! the offending item, the value found and the value expected.
 
 #![deny(missing_docs)]
+// `src/real/` is included once per precision (see f32.rs, f64.rs): that is the design.
+#![allow(clippy::duplicate_mod)]
 
 pub mod error;
 pub mod f32;

@@ -10,6 +10,7 @@ pub(crate) mod prelude {
 }
 
 pub mod align;
+pub mod anim;
 pub mod axis_angle;
 pub mod batch;
 pub mod complex;

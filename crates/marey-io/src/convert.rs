@@ -1,0 +1,384 @@
+//! Between formats: BVH to [`Scene`], scene to BVH, resampling, and whole-file conversion.
+
+use std::path::Path;
+
+use marey::f64::anim::{
+    Clip, Interpolation, RawClip, RawJoint, RawSkeleton, RawTrack, Skeleton, Transform,
+};
+use marey::f64::{Quat, Vec3};
+
+use crate::bvh::{Bvh, BvhJointSpec, BvhLayout, PositionMode};
+use crate::error::{Error, Result};
+use crate::gltf::GltfWriteOptions;
+use crate::scene::{Scene, SceneRoots, Source};
+
+/// A [`Scene`] from a parsed BVH file: a skeleton of every joint (End Sites included, raw index =
+/// file order, rest translation = OFFSET, rest rotation identity) and one clip named `name` with
+/// a LINEAR track per channel group: rotations for joints with rotation channels, translations
+/// for joints with position channels (read by `mode`). Key `f` is at `f * frame_time` seconds.
+///
+/// # Errors
+/// [`Error::Engine`] if the engine refuses the data (it should not for a parsed file).
+pub fn scene_from_bvh(bvh: &Bvh, name: &str, mode: PositionMode, path: &Path) -> Result<Scene> {
+    let nj = bvh.joints.len();
+    let mut raw = RawSkeleton::default();
+    for j in &bvh.joints {
+        raw.joints
+            .push(RawJoint::new(j.name.clone()).with_translation(Vec3::from(j.offset)));
+    }
+    for (i, j) in bvh.joints.iter().enumerate() {
+        if let Some(p) = j.parent {
+            raw.joints[p].children.push(i);
+        }
+    }
+    let (skeleton, _) =
+        Skeleton::from_raw(&raw).map_err(|e| Error::engine(path, "the BVH hierarchy", e))?;
+    let (t, r) = bvh.local_poses(mode);
+    let frames = r.len().checked_div(nj).unwrap_or(0);
+    let times: Vec<f64> = (0..frames).map(|f| f as f64 * bvh.frame_time).collect();
+    let mut clip = RawClip {
+        name: name.to_string(),
+        ..RawClip::default()
+    };
+    if frames > 0 {
+        for (j, joint) in bvh.joints.iter().enumerate() {
+            if joint.channels.iter().any(|c| c.is_rotation()) {
+                clip.rotations.push(RawTrack {
+                    joint: j,
+                    interpolation: Interpolation::Linear,
+                    times: times.clone(),
+                    values: (0..frames).map(|f| r[f * nj + j]).collect(),
+                });
+            }
+            if joint.channels.iter().any(|c| !c.is_rotation()) {
+                clip.translations.push(RawTrack {
+                    joint: j,
+                    interpolation: Interpolation::Linear,
+                    times: times.clone(),
+                    values: (0..frames).map(|f| t[f * nj + j]).collect(),
+                });
+            }
+        }
+    }
+    let (clip, cw) =
+        Clip::from_raw(&clip, &skeleton).map_err(|e| Error::engine(path, "the BVH motion", e))?;
+    let file = path.display();
+    let mut warnings = bvh.warnings.clone();
+    warnings.extend(cw.into_iter().map(|w| format!("{file}: {w}")));
+    let roots = (0..nj)
+        .filter(|&j| bvh.joints[j].parent.is_none())
+        .collect();
+    Ok(Scene {
+        skeleton,
+        clips: vec![clip],
+        skins: Vec::new(),
+        meshes: Vec::new(),
+        mesh_instances: Vec::new(),
+        scenes: vec![SceneRoots {
+            name: String::new(),
+            nodes: roots,
+        }],
+        default_scene: 0,
+        warnings,
+        source: Source::Bvh {
+            frame_time: bvh.frame_time,
+        },
+    })
+}
+
+/// Reads a BVH file into a [`Scene`] (see [`scene_from_bvh`]); the clip is named after the file
+/// stem.
+///
+/// # Errors
+/// As [`Bvh::read`].
+pub fn load_bvh(path: impl AsRef<Path>, mode: PositionMode) -> Result<Scene> {
+    let path = path.as_ref();
+    let bvh = Bvh::read(path)?;
+    let name = path
+        .file_stem()
+        .map(|s| s.to_string_lossy().into_owned())
+        .unwrap_or_default();
+    scene_from_bvh(&bvh, &name, mode, path)
+}
+
+/// The frame time to sample `clip` at when none is given: the scene's own for BVH; else, when
+/// the clip's longest track has evenly spaced keys (a baked clip), their mean spacing (snapped to
+/// a whole frame rate when within 1e-6 of one); else the smallest key interval rounded to a whole
+/// frame rate in 1..=240 fps; else 1/30 s.
+#[must_use]
+pub fn natural_frame_time(scene: &Scene, clip: &Clip) -> f64 {
+    if let Source::Bvh { frame_time } = scene.source {
+        return frame_time;
+    }
+    let mut best = f64::INFINITY;
+    let mut longest: &[f64] = &[];
+    for j in 0..clip.num_joints() {
+        let mut look = |times: &'_ [f64]| {
+            for w in times.windows(2) {
+                best = best.min(w[1] - w[0]);
+            }
+        };
+        let tracks = [
+            clip.translation(j).map(|t| t.times()),
+            clip.rotation(j).map(|t| t.times()),
+            clip.scale(j).map(|t| t.times()),
+        ];
+        for t in tracks.into_iter().flatten() {
+            look(t);
+            if t.len() > longest.len() {
+                longest = t;
+            }
+        }
+    }
+    if longest.len() >= 3 {
+        let mean = (longest[longest.len() - 1] - longest[0]) / (longest.len() - 1) as f64;
+        let even = longest
+            .windows(2)
+            .all(|w| ((w[1] - w[0]) - mean).abs() < 1e-3 * mean);
+        if even && mean > 0.0 {
+            let fps = (1.0 / mean).round();
+            return if fps >= 1.0 && ((1.0 / mean) - fps).abs() < 1e-6 * fps {
+                1.0 / fps
+            } else {
+                mean
+            };
+        }
+    }
+    if best.is_finite() && best > 0.0 {
+        1.0 / (1.0 / best).round().clamp(1.0, 240.0)
+    } else {
+        1.0 / 30.0
+    }
+}
+
+/// The frame times `0, dt, 2 dt, ...` covering `[0, duration]`; a last frame within a thousandth
+/// of a frame past the end is included (durations stored as f32 fall a little short).
+fn frame_times(duration: f64, dt: f64) -> Vec<f64> {
+    let n = ((duration / dt) + 1e-3).floor() as usize + 1;
+    (0..n).map(|f| f as f64 * dt).collect()
+}
+
+/// `clip` sampled every `frame_time` seconds over `[0, duration]`: poses frame-major
+/// (`[frame * joints + joint]`, runtime joint order).
+///
+/// # Errors
+/// [`Error::Unsupported`] for a frame time that is not positive; engine errors.
+pub fn sample_frames(
+    skeleton: &Skeleton,
+    clip: &Clip,
+    frame_time: f64,
+    path: &Path,
+) -> Result<(Vec<f64>, Vec<Transform>)> {
+    if !(frame_time > 0.0 && frame_time.is_finite()) {
+        return Err(Error::unsupported(
+            path,
+            format!("frame time {frame_time}: expected > 0"),
+        ));
+    }
+    let times = frame_times(clip.duration(), frame_time);
+    if times.len() > 10_000_000 {
+        return Err(Error::unsupported(
+            path,
+            format!("{} frames is too many", times.len()),
+        ));
+    }
+    let mut poses = vec![Transform::IDENTITY; times.len() * skeleton.num_joints()];
+    clip.sample_many(&times, skeleton.rest_pose(), &mut poses)
+        .map_err(|e| Error::engine(path, format!("sampling clip {:?}", clip.name()), e))?;
+    Ok((times, poses))
+}
+
+/// `clip` resampled as LINEAR keys every `frame_time` seconds (every joint that the clip animates
+/// keeps a track on the channels it animates).
+///
+/// # Errors
+/// As [`sample_frames`].
+pub fn resample(skeleton: &Skeleton, clip: &Clip, frame_time: f64, path: &Path) -> Result<Clip> {
+    let (times, poses) = sample_frames(skeleton, clip, frame_time, path)?;
+    let n = skeleton.num_joints();
+    let mut raw = RawClip {
+        name: clip.name().to_string(),
+        ..RawClip::default()
+    };
+    for j in 0..n.min(clip.num_joints()) {
+        let rawj = skeleton.raw_index(j);
+        let at = |f: usize| poses[f * n + j];
+        if clip.translation(j).is_some() {
+            raw.translations.push(RawTrack {
+                joint: rawj,
+                interpolation: Interpolation::Linear,
+                times: times.clone(),
+                values: (0..times.len()).map(|f| at(f).translation).collect(),
+            });
+        }
+        if clip.rotation(j).is_some() {
+            raw.rotations.push(RawTrack {
+                joint: rawj,
+                interpolation: Interpolation::Linear,
+                times: times.clone(),
+                values: (0..times.len()).map(|f| at(f).rotation).collect(),
+            });
+        }
+        if clip.scale(j).is_some() {
+            raw.scales.push(RawTrack {
+                joint: rawj,
+                interpolation: Interpolation::Linear,
+                times: times.clone(),
+                values: (0..times.len()).map(|f| at(f).scale).collect(),
+            });
+        }
+    }
+    Clip::from_raw(&raw, skeleton)
+        .map(|(c, _)| c)
+        .map_err(|e| Error::engine(path, "the resampled clip", e))
+}
+
+/// A [`Bvh`] of clip `clip` of `scene`, sampled every `frame_time` seconds (default
+/// [`natural_frame_time`]), channels as `layout` says (default: position channels on roots and on
+/// joints whose translation moves, rotations `"ZXY"`). Joints are the skeleton's in runtime
+/// (depth-first) order; leaves named `*_end` that nothing animates and whose rest rotation is the
+/// identity become End Sites again. Scale is not representable in BVH: a warning (in the returned
+/// list) when some joint's scale differs from 1.
+///
+/// # Errors
+/// [`Error::Unsupported`] for a clip index out of range or a bad layout; sampling errors.
+pub fn bvh_from_scene(
+    scene: &Scene,
+    clip: usize,
+    frame_time: Option<f64>,
+    layout: &BvhLayout,
+    path: &Path,
+) -> Result<(Bvh, Vec<String>)> {
+    let sk = &scene.skeleton;
+    let n = sk.num_joints();
+    let mut warnings = Vec::new();
+    let (times, poses) = match scene.clips.get(clip) {
+        Some(c) => {
+            let dt = frame_time.unwrap_or_else(|| natural_frame_time(scene, c));
+            sample_frames(sk, c, dt, path)?
+        }
+        None if scene.clips.is_empty() && clip == 0 => (vec![0.0], sk.rest_pose().to_vec()),
+        None => {
+            return Err(Error::unsupported(
+                path,
+                format!("clip {clip} requested, the scene has {}", scene.clips.len()),
+            ))
+        }
+    };
+    let dt = match (frame_time, scene.clips.get(clip)) {
+        (Some(d), _) => d,
+        (None, Some(c)) => natural_frame_time(scene, c),
+        (None, None) => 1.0 / 30.0,
+    };
+    if poses
+        .iter()
+        .any(|p| (p.scale - Vec3::ONE).abs().max_element() > 1e-6)
+    {
+        warnings.push(format!(
+            "{}: some joints are scaled; BVH cannot store scale, it is dropped",
+            path.display()
+        ));
+    }
+    let specs: Vec<BvhJointSpec> = (0..n)
+        .map(|j| {
+            let name = sk.name(j).unwrap_or("").to_string();
+            let rest = sk.rest_pose()[j];
+            let animated = scene.clips.get(clip).is_some_and(|c| {
+                c.translation(j).is_some() || c.rotation(j).is_some() || c.scale(j).is_some()
+            });
+            let end_site = sk.children(j).next().is_none()
+                && name.ends_with("_end")
+                && !animated
+                && rest.rotation.abs_diff_eq(Quat::IDENTITY, 1e-12);
+            BvhJointSpec {
+                name: if name.is_empty() {
+                    format!("joint{}", sk.raw_index(j))
+                } else {
+                    name
+                },
+                parent: sk.parent(j),
+                offset: rest.translation,
+                end_site,
+            }
+        })
+        .collect();
+    let t: Vec<Vec3> = poses.iter().map(|p| p.translation).collect();
+    let r: Vec<Quat> = poses.iter().map(|p| p.rotation).collect();
+    let _ = times;
+    let bvh = Bvh::from_poses(&specs, dt, &t, &r, layout).map_err(|e| match e {
+        Error::Unsupported { message, .. } => Error::unsupported(path, message),
+        other => other,
+    })?;
+    Ok((bvh, warnings))
+}
+
+/// Options of [`save`] and [`convert`].
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SaveOptions {
+    /// Which clip to write to BVH (which holds one), by index; default 0.
+    pub clip: usize,
+    /// Resample at this frame time (seconds); for BVH the default is [`natural_frame_time`], for
+    /// glTF the clips are written with their own keys.
+    pub frame_time: Option<f64>,
+    /// BVH channel layout.
+    pub bvh_layout: BvhLayout,
+    /// glTF options.
+    pub gltf: GltfWriteOptions,
+}
+
+/// Writes `scene` to `path`, the format chosen by the extension (`.bvh`, `.gltf`, `.glb`), every
+/// file atomically. Returns the warnings (what the format could not hold).
+///
+/// # Errors
+/// [`Error::Unsupported`] for another extension or what the format cannot hold; I/O errors.
+pub fn save(path: impl AsRef<Path>, scene: &Scene, options: &SaveOptions) -> Result<Vec<String>> {
+    let path = path.as_ref();
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext.as_deref() {
+        Some("bvh") => {
+            let (bvh, w) = bvh_from_scene(
+                scene,
+                options.clip,
+                options.frame_time,
+                &options.bvh_layout,
+                path,
+            )?;
+            bvh.write(path)?;
+            Ok(w)
+        }
+        Some("gltf") | Some("glb") => {
+            let clips = match options.frame_time {
+                Some(dt) => scene
+                    .clips
+                    .iter()
+                    .map(|c| resample(&scene.skeleton, c, dt, path))
+                    .collect::<Result<Vec<_>>>()?,
+                None => scene.clips.clone(),
+            };
+            crate::gltf::save_gltf(path, &scene.skeleton, &clips, &scene.skins, &options.gltf)
+        }
+        _ => Err(Error::unsupported(
+            path,
+            "expected a .bvh, .gltf or .glb file name",
+        )),
+    }
+}
+
+/// Reads `input` and writes it to `output` (any of `.bvh`, `.gltf`, `.glb` each way); returns the
+/// warnings of both steps.
+///
+/// # Errors
+/// As [`crate::load`] and [`save`].
+pub fn convert(
+    input: impl AsRef<Path>,
+    output: impl AsRef<Path>,
+    options: &SaveOptions,
+) -> Result<Vec<String>> {
+    let scene = crate::load(input)?;
+    let mut w = scene.warnings.clone();
+    w.extend(save(output, &scene, options)?);
+    Ok(w)
+}

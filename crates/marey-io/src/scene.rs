@@ -1,0 +1,128 @@
+//! [`Scene`]: what an imported file holds, in marey's engine types.
+
+use marey::f64::anim::{Clip, Skeleton, Skin};
+
+/// Where a [`Scene`] came from.
+#[derive(Clone, Debug, PartialEq)]
+pub enum Source {
+    /// A glTF 2.0 file (`.gltf` or `.glb`).
+    Gltf,
+    /// A BVH file, with its frame time in seconds.
+    Bvh {
+        /// Seconds per frame.
+        frame_time: f64,
+    },
+}
+
+/// One glTF scene: a name and its root nodes (raw node indices).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct SceneRoots {
+    /// The scene's name (may be empty).
+    pub name: String,
+    /// Root nodes, as glTF node indices.
+    pub nodes: Vec<usize>,
+}
+
+/// One primitive of a mesh, with the vertex data skinning needs (decoded to `f64`).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Primitive {
+    /// Number of vertices (the `POSITION` accessor's count, 0 without one).
+    pub vertex_count: usize,
+    /// `POSITION`, model units; empty if absent.
+    pub positions: Vec<[f64; 3]>,
+    /// `JOINTS_0`: indices into the skin's joint list; empty if absent.
+    pub joints: Vec<[u32; 4]>,
+    /// `WEIGHTS_0` (normalized integers decoded per the spec); empty if absent. Not renormalised.
+    pub weights: Vec<[f64; 4]>,
+    /// Number of morph targets.
+    pub morph_targets: usize,
+}
+
+/// A glTF mesh (only what animation needs: vertex counts, skinning attributes, morph targets).
+#[derive(Clone, Debug, Default, PartialEq)]
+pub struct Mesh {
+    /// The mesh's name (may be empty).
+    pub name: String,
+    /// Its primitives.
+    pub primitives: Vec<Primitive>,
+    /// Default morph weights (`mesh.weights`), empty if absent.
+    pub weights: Vec<f64>,
+}
+
+/// A node that draws a mesh, maybe skinned.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct MeshInstance {
+    /// The node (raw glTF node index).
+    pub node: usize,
+    /// Index into [`Scene::meshes`].
+    pub mesh: usize,
+    /// Index into [`Scene::skins`], if the node is skinned.
+    pub skin: Option<usize>,
+}
+
+/// An imported file in engine types.
+///
+/// - `skeleton` holds **every node** of a glTF file (joints or not) or every joint of a BVH file
+///   (End Sites included). Its raw order is the file's order (glTF node index, BVH joint order);
+///   [`Skeleton::from_raw_index`] and [`Skeleton::raw_index`] map to and from the runtime
+///   (depth-first) order.
+/// - `clips` in file order (glTF animation index; a BVH file gives one clip named after the file).
+/// - `skins` in file order, over the same skeleton.
+#[derive(Clone, Debug)]
+pub struct Scene {
+    /// The skeleton over all nodes.
+    pub skeleton: Skeleton,
+    /// The clips, by file index.
+    pub clips: Vec<Clip>,
+    /// The skins, by file index.
+    pub skins: Vec<Skin>,
+    /// The meshes, by file index (empty for BVH).
+    pub meshes: Vec<Mesh>,
+    /// Nodes that draw meshes.
+    pub mesh_instances: Vec<MeshInstance>,
+    /// The file's scenes (glTF); when the file has none, one unnamed scene with every root node.
+    /// BVH: one scene with the roots.
+    pub scenes: Vec<SceneRoots>,
+    /// The index in `scenes` of the default scene (glTF `scene`, else 0).
+    pub default_scene: usize,
+    /// Everything accepted but repaired or ignored, each naming the file and where.
+    pub warnings: Vec<String>,
+    /// The format it came from.
+    pub source: Source,
+}
+
+impl Scene {
+    /// The first clip with this name.
+    #[must_use]
+    pub fn clip(&self, name: &str) -> Option<&Clip> {
+        self.clips.iter().find(|c| c.name() == name)
+    }
+
+    /// The index of the first clip with this name.
+    #[must_use]
+    pub fn clip_index(&self, name: &str) -> Option<usize> {
+        self.clips.iter().position(|c| c.name() == name)
+    }
+
+    /// A clip by name or by index written as a number (`"2"`): names win when both match.
+    #[must_use]
+    pub fn find_clip(&self, name_or_index: &str) -> Option<usize> {
+        self.clip_index(name_or_index).or_else(|| {
+            name_or_index
+                .parse::<usize>()
+                .ok()
+                .filter(|&i| i < self.clips.len())
+        })
+    }
+
+    /// The runtime joint of a node given by name or as `#N` (raw node index N).
+    #[must_use]
+    pub fn find_joint(&self, name_or_index: &str) -> Option<usize> {
+        if let Some(n) = name_or_index.strip_prefix('#') {
+            if let Ok(raw) = n.parse::<usize>() {
+                return self.skeleton.from_raw_index(raw);
+            }
+        }
+        self.skeleton.find(name_or_index)
+    }
+}

@@ -1,0 +1,186 @@
+//! Animation runtime benchmarks: sampling and local-to-model per frame on synthetic skeletons of
+//! 24 joints (Fox's size) and 43 joints (robot.glb's), every joint with 60-key LINEAR
+//! translation, rotation and scale tracks, in f32 on one thread. Per-joint figures are the
+//! per-frame time divided by the joint count (criterion's "elements" throughput).
+//!
+//! Times are **on-CPU time of the benchmark thread** (Linux `CLOCK_THREAD_CPUTIME_ID`, wall time
+//! elsewhere), so that a loaded machine's waiting does not count; `MAREY_BENCH_WALL=1` uses
+//! wall time.
+//!
+//! `cargo bench -p marey --bench anim`
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use marey::f32::anim::*;
+use marey::f32::{Mat4, Quat, Vec3};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// Nanoseconds this thread has run on a CPU (`CLOCK_THREAD_CPUTIME_ID`), on Linux.
+#[cfg(target_os = "linux")]
+fn cpu_ns() -> Option<u64> {
+    #[repr(C)]
+    struct Timespec {
+        sec: i64,
+        nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+    }
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    if std::env::var_os("MAREY_BENCH_WALL").is_some() {
+        return None;
+    }
+    let mut ts = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux) into `ts`.
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    (rc == 0).then(|| ts.sec as u64 * 1_000_000_000 + ts.nsec as u64)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn cpu_ns() -> Option<u64> {
+    None
+}
+
+/// Runs `f` `iters` times and returns the thread's CPU time (or wall time) for all of them.
+fn timed(iters: u64, mut f: impl FnMut()) -> Duration {
+    let (c0, w0) = (cpu_ns(), Instant::now());
+    for _ in 0..iters {
+        f();
+    }
+    match (c0, cpu_ns()) {
+        (Some(a), Some(b)) => Duration::from_nanos(b - a),
+        _ => w0.elapsed(),
+    }
+}
+
+/// A humanoid-like tree: a spine chain with limbs of 4 hanging off every third spine joint.
+fn skeleton(joints: usize) -> Skeleton {
+    let mut raw = RawSkeleton::default();
+    let mut spine: Vec<usize> = vec![];
+    while raw.joints.len() < joints {
+        let i = raw.joints.len();
+        raw.joints
+            .push(RawJoint::new(format!("j{i}")).with_translation(Vec3::new(
+                0.0,
+                0.1,
+                0.02 * i as f32,
+            )));
+        if i % 5 == 0 || spine.is_empty() {
+            if let Some(&p) = spine.last() {
+                raw.joints[p].children.push(i);
+            }
+            spine.push(i);
+        } else {
+            let p = if (i - 1) % 5 == 0 {
+                *spine.last().unwrap()
+            } else {
+                i - 1
+            };
+            raw.joints[p].children.push(i);
+        }
+    }
+    Skeleton::from_raw(&raw).unwrap().0
+}
+
+fn clip(skeleton: &Skeleton, keys: usize, fps: f32) -> Clip {
+    let times: Vec<f32> = (0..keys).map(|k| k as f32 / fps).collect();
+    let mut raw = RawClip::default();
+    for j in 0..skeleton.num_joints() {
+        let a = |k: usize| 0.1 * k as f32 + 0.37 * j as f32;
+        raw.translations.push(RawTrack {
+            joint: j,
+            interpolation: Interpolation::Linear,
+            times: times.clone(),
+            values: (0..keys)
+                .map(|k| Vec3::new(a(k).sin(), 0.1, a(k).cos()))
+                .collect(),
+        });
+        raw.rotations.push(RawTrack {
+            joint: j,
+            interpolation: Interpolation::Linear,
+            times: times.clone(),
+            values: (0..keys)
+                .map(|k| Quat::from_rotation_x(a(k)) * Quat::from_rotation_y(0.5 * a(k)))
+                .collect(),
+        });
+        raw.scales.push(RawTrack {
+            joint: j,
+            interpolation: Interpolation::Linear,
+            times: times.clone(),
+            values: (0..keys)
+                .map(|k| Vec3::splat(1.0 + 0.01 * a(k).sin()))
+                .collect(),
+        });
+    }
+    Clip::from_raw(&raw, skeleton).unwrap().0
+}
+
+fn bench(c: &mut Criterion) {
+    let mut group = c.benchmark_group("anim");
+    for joints in [24usize, 43] {
+        let sk = skeleton(joints);
+        let clip = clip(&sk, 60, 30.0);
+        let duration = clip.duration();
+        let mut pose = vec![Transform::IDENTITY; joints];
+        let mut models = vec![Mat4::IDENTITY; joints];
+        let mut cursor = SamplingCursor::new(&clip);
+        // 60 fps playback over a 30 fps clip: about half the frames cross a key.
+        let step = 1.0 / 60.0;
+        let play = Playback {
+            speed: 1.0,
+            looping: Looping::Repeat,
+        };
+        group.throughput(Throughput::Elements(joints as u64));
+
+        let mut frame = 0u32;
+        group.bench_function(BenchmarkId::new("sample_forward", joints), |b| {
+            b.iter_custom(|iters| {
+                timed(iters, || {
+                    frame = frame.wrapping_add(1);
+                    let t = play.clip_time(frame as f32 * step, duration);
+                    clip.sample_forward(t, &mut cursor, sk.rest_pose(), &mut pose)
+                        .unwrap();
+                    black_box(&pose);
+                })
+            })
+        });
+        let mut x = 0.123f32;
+        group.bench_function(BenchmarkId::new("sample_random", joints), |b| {
+            b.iter_custom(|iters| {
+                timed(iters, || {
+                    x = (x + 0.618_034) % 1.0; // golden-ratio jumps across the clip
+                    clip.sample(x * duration, sk.rest_pose(), &mut pose)
+                        .unwrap();
+                    black_box(&pose);
+                })
+            })
+        });
+        group.bench_function(BenchmarkId::new("local_to_model", joints), |b| {
+            b.iter_custom(|iters| {
+                timed(iters, || {
+                    local_to_model(&sk, black_box(&pose), Mat4::IDENTITY, &mut models).unwrap();
+                    black_box(&models);
+                })
+            })
+        });
+        group.bench_function(
+            BenchmarkId::new("sample_forward+local_to_model", joints),
+            |b| {
+                b.iter_custom(|iters| {
+                    timed(iters, || {
+                        frame = frame.wrapping_add(1);
+                        let t = play.clip_time(frame as f32 * step, duration);
+                        clip.sample_forward(t, &mut cursor, sk.rest_pose(), &mut pose)
+                            .unwrap();
+                        local_to_model(&sk, &pose, Mat4::IDENTITY, &mut models).unwrap();
+                        black_box(&models);
+                    })
+                })
+            },
+        );
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);

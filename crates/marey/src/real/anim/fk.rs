@@ -1,0 +1,189 @@
+//! Forward kinematics: local transforms to model-space (world) matrices.
+//!
+//! The model matrix of joint `i` is `M_i = M_parent(i) * L_i`, with `L_i = T * R * S` its local
+//! transform and `M_parent = root` for a root joint. Because the runtime [`Skeleton`] stores every
+//! parent before its children, this is one forward loop. The functions own nothing: they read
+//! borrowed poses and write caller-owned slices, check the lengths first, and allocate nothing.
+//! Non-finite inputs give non-finite outputs (they are not checked, for speed).
+//!
+//! ```
+//! use marey::f64::anim::*;
+//! use marey::f64::{Mat4, Vec3};
+//! let mut raw = RawSkeleton::default();
+//! raw.joints.push(RawJoint::new("root").with_children(vec![1]));
+//! raw.joints.push(RawJoint::new("tip").with_translation(Vec3::X));
+//! let (skeleton, _) = Skeleton::from_raw(&raw).unwrap();
+//! let mut models = vec![Mat4::IDENTITY; 2];
+//! let root = Mat4::from_translation(Vec3::Y);
+//! local_to_model(&skeleton, skeleton.rest_pose(), root, &mut models).unwrap();
+//! let mut positions = vec![Vec3::ZERO; 2];
+//! model_positions(&models, &mut positions).unwrap();
+//! assert_eq!(positions, [Vec3::Y, Vec3::new(1.0, 1.0, 0.0)]);
+//! ```
+
+use super::super::prelude::*;
+use super::{Skeleton, Transform};
+
+/// `parent * (T R S)` without forming the local matrix: its last row is `(0, 0, 0, 1)`, so each
+/// of the first three columns costs three products of `parent`'s columns, not four.
+#[inline(always)]
+fn compose(parent: &Mat4, l: &Transform) -> Mat4 {
+    let (x, y, z, w) = (l.rotation.x, l.rotation.y, l.rotation.z, l.rotation.w);
+    let (x2, y2, z2) = (x + x, y + y, z + z);
+    let (xx, xy, xz) = (x * x2, x * y2, x * z2);
+    let (yy, yz, zz) = (y * y2, y * z2, z * z2);
+    let (wx, wy, wz) = (w * x2, w * y2, w * z2);
+    let s = l.scale;
+    let t = l.translation;
+    let column =
+        |a: Real, b: Real, c: Real| parent.x_axis * a + parent.y_axis * b + parent.z_axis * c;
+    Mat4::from_cols(
+        column((1.0 - (yy + zz)) * s.x, (xy + wz) * s.x, (xz - wy) * s.x),
+        column((xy - wz) * s.y, (1.0 - (xx + zz)) * s.y, (yz + wx) * s.y),
+        column((xz + wy) * s.z, (yz - wx) * s.z, (1.0 - (xx + yy)) * s.z),
+        column(t.x, t.y, t.z) + parent.w_axis,
+    )
+}
+
+/// The kernel: joints `from..to` of the pose, reading each parent's model matrix from `out`
+/// (which the caller has already filled for every parent outside the range).
+#[inline(always)]
+fn run(parents: &[i16], local: &[Transform], root: Mat4, out: &mut [Mat4], from: usize, to: usize) {
+    let (parents, local) = (&parents[..to], &local[..to]);
+    for i in from..to {
+        let p = parents[i];
+        // The builder guarantees p < i, so out[p] is final here.
+        let parent = if p < 0 { root } else { out[p as usize] };
+        out[i] = compose(&parent, &local[i]);
+    }
+}
+
+fn check(skeleton: &Skeleton, local: &[Transform], out: &[Mat4]) -> Result<()> {
+    check_len("local", local.len(), skeleton.num_joints(), false)?;
+    check_len("out", out.len(), skeleton.num_joints(), false)
+}
+
+/// Model matrices of all joints of one pose: `out[i] = M_i`, with `root` placed above every root
+/// joint (`Mat4::IDENTITY` for none).
+///
+/// # Errors
+/// [`Error::Length`] unless `local` and `out` have one item per joint.
+pub fn local_to_model(
+    skeleton: &Skeleton,
+    local: &[Transform],
+    root: Mat4,
+    out: &mut [Mat4],
+) -> Result<()> {
+    check(skeleton, local, out)?;
+    run(skeleton.parents(), local, root, out, 0, out.len());
+    Ok(())
+}
+
+/// Recomputes only the subtree of `joint` (the range `joint..skeleton.subtree_end(joint)`), for
+/// a pose whose other joints are unchanged: `out` must already hold the model matrices of the
+/// joint's ancestors (`root` is used if `joint` is a root). Other entries are left untouched.
+///
+/// # Errors
+/// [`Error::Length`] as [`local_to_model`]; [`Error::InvalidArgument`] for `joint` out of range.
+pub fn local_to_model_from(
+    skeleton: &Skeleton,
+    joint: usize,
+    local: &[Transform],
+    root: Mat4,
+    out: &mut [Mat4],
+) -> Result<()> {
+    check(skeleton, local, out)?;
+    if joint >= skeleton.num_joints() {
+        return Err(Error::InvalidArgument {
+            what: "joint",
+            message: format!(
+                "joint {joint} out of range for {} joints",
+                skeleton.num_joints()
+            ),
+        });
+    }
+    run(
+        skeleton.parents(),
+        local,
+        root,
+        out,
+        joint,
+        skeleton.subtree_end(joint),
+    );
+    Ok(())
+}
+
+/// Model matrices for `F` frames: frame `f` is `local[f * J..(f + 1) * J]` (`J` joints), its
+/// matrices go to `out[f * J..(f + 1) * J]`, and its root transform is `roots[f]` (or `roots[0]`
+/// for all frames when `roots` has one item). In parallel over frames with the `parallel`
+/// feature; bit for bit the results of [`local_to_model`] frame by frame.
+///
+/// # Errors
+/// [`Error::Length`] unless `local.len()` is a multiple of `J`, `out.len() == local.len()` and
+/// `roots.len()` is 1 or `F`.
+pub fn local_to_model_batch(
+    skeleton: &Skeleton,
+    local: &[Transform],
+    roots: &[Mat4],
+    out: &mut [Mat4],
+) -> Result<()> {
+    let j = skeleton.num_joints();
+    if j == 0 {
+        return check_len("local", local.len(), 0, false).and(check_len(
+            "out",
+            out.len(),
+            0,
+            false,
+        ));
+    }
+    if local.len() % j != 0 {
+        return Err(Error::Length {
+            what: "local",
+            expected: format!("a multiple of {j} (frames x joints)"),
+            found: local.len(),
+        });
+    }
+    let frames = local.len() / j;
+    check_len("out", out.len(), local.len(), false)?;
+    check_len("roots", roots.len(), frames, true)?;
+    let parents = skeleton.parents();
+    let frame = |(f, (l, o)): (usize, (&[Transform], &mut [Mat4]))| {
+        run(
+            parents,
+            l,
+            roots[if roots.len() == 1 { 0 } else { f }],
+            o,
+            0,
+            j,
+        );
+    };
+    #[cfg(feature = "parallel")]
+    {
+        use rayon::prelude::*;
+        local
+            .par_chunks(j)
+            .zip(out.par_chunks_mut(j))
+            .enumerate()
+            .for_each(frame);
+    }
+    #[cfg(not(feature = "parallel"))]
+    local
+        .chunks(j)
+        .zip(out.chunks_mut(j))
+        .enumerate()
+        .for_each(frame);
+    Ok(())
+}
+
+/// World positions (the translation column) of model matrices: `out[i] = models[i] * (0, 0, 0, 1)`.
+/// Works on one pose or on a batch (`F * J` items) alike.
+///
+/// # Errors
+/// [`Error::Length`] unless `out.len() == models.len()`.
+pub fn model_positions(models: &[Mat4], out: &mut [Vec3]) -> Result<()> {
+    check_len("out", out.len(), models.len(), false)?;
+    for (o, m) in out.iter_mut().zip(models) {
+        *o = m.w_axis.truncate();
+    }
+    Ok(())
+}

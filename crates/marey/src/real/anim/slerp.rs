@@ -1,0 +1,104 @@
+//! glTF 2.0's spherical linear interpolation (Appendix C of the specification), split into the
+//! per-segment constants the clip builder computes once and the per-sample evaluation.
+//!
+//! For unit keys `v0`, `v1` with `d = v0 · v1`: `a = acos(|d|)`, `sign = d / |d|`, and
+//! `slerp(s) = sin(a (1 - s)) / sin(a) v0 + sign sin(a s) / sin(a) v1`; linear with the sign where
+//! `a` is (nearly) zero. Here `a` comes from half-chords, `2 atan2(|v1 s - v0|, |v1 s + v0|)`,
+//! accurate also where `acos` is not (close keys), and `sin(a (1 - s)) / sin a` is expanded as
+//! `cos(a s) - cot(a) sin(a s)`, so a sample costs one sine-cosine pair on `[0, π/2]`.
+
+use super::super::prelude::*;
+
+/// glTF's slerp constants for the segment `q0 -> q1` (unit): `[a, cot a, s / sin a]`.
+pub(super) fn slerp_constants(q0: Quat, q1: Quat) -> [Real; 3] {
+    let d = q0.dot(q1);
+    let s: Real = if d < 0.0 { -1.0 } else { 1.0 };
+    // The angle between q0 and s q1 from half-chords: accurate where acos(|d|) is not.
+    let a = 2.0 * (q1 * s - q0).length().atan2((q1 * s + q0).length());
+    if a < Real::EPSILON {
+        // Linear interpolation (the spec's limit): flagged by a = 0, then `[0, 0, s]`.
+        [0.0, 0.0, s]
+    } else {
+        let (sin_a, cos_a) = a.sin_cos();
+        [a, cos_a / sin_a, s / sin_a]
+    }
+}
+
+/// glTF's slerp of `v0 -> v1` at fraction `s`, from the segment's [`slerp_constants`].
+#[inline(always)]
+pub(super) fn slerp(v0: Quat, v1: Quat, [a, cot_a, sign_over_sin_a]: [Real; 3], s: Real) -> Quat {
+    let (c0, c1) = if a == 0.0 {
+        (1.0 - s, sign_over_sin_a * s)
+    } else {
+        let (sin_as, cos_as) = sin_cos_quadrant(a * s);
+        (cos_as - cot_a * sin_as, sign_over_sin_a * sin_as)
+    };
+    v0 * c0 + v1 * c1
+}
+
+/// `(sin x, cos x)` for `x` in `[0, π/2]` (the slerp angles), without calls or branches: Taylor
+/// polynomials in `y = x - π/4` (`|y| <= π/4`), then `sin x = (sin y + cos y) / √2`,
+/// `cos x = (cos y - sin y) / √2`. Truncation error below 3e-8 with the f32 degrees (9 and 8) and
+/// below 1e-16 with the f64 degrees (15 and 16): under an ulp of the results' scale.
+#[inline(always)]
+fn sin_cos_quadrant(x: Real) -> (Real, Real) {
+    const S: [Real; 7] = [
+        -1.0 / 6.0,
+        1.0 / 120.0,
+        -1.0 / 5040.0,
+        1.0 / 362_880.0,
+        -1.0 / 39_916_800.0,
+        1.0 / 6_227_020_800.0,
+        -1.0 / 1_307_674_368_000.0,
+    ];
+    const C: [Real; 8] = [
+        -1.0 / 2.0,
+        1.0 / 24.0,
+        -1.0 / 720.0,
+        1.0 / 40_320.0,
+        -1.0 / 3_628_800.0,
+        1.0 / 479_001_600.0,
+        -1.0 / 87_178_291_200.0,
+        1.0 / 20_922_789_888_000.0,
+    ];
+    // Terms needed for the precision (a constant, so the other branch folds away).
+    let (ns, nc) = if Real::EPSILON < 1e-10 {
+        (7, 8)
+    } else {
+        (4, 4)
+    };
+    let y = x - consts::FRAC_PI_4;
+    let y2 = y * y;
+    let mut ps: Real = 0.0;
+    for &k in S[..ns].iter().rev() {
+        ps = ps * y2 + k;
+    }
+    let mut pc: Real = 0.0;
+    for &k in C[..nc].iter().rev() {
+        pc = pc * y2 + k;
+    }
+    let sin_y = y + y * y2 * ps;
+    let cos_y = 1.0 + y2 * pc;
+    (
+        (sin_y + cos_y) * consts::FRAC_1_SQRT_2,
+        (cos_y - sin_y) * consts::FRAC_1_SQRT_2,
+    )
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn sin_cos_quadrant_matches_std() {
+        let tol = if Real::EPSILON < 1e-10 { 4e-16 } else { 3e-7 };
+        for i in 0..=10_000 {
+            let x = consts::FRAC_PI_2 * i as Real / 10_000.0;
+            let (s, c) = sin_cos_quadrant(x);
+            assert!(
+                (s - x.sin()).abs() < tol && (c - x.cos()).abs() < tol,
+                "x = {x}: {s} {c}"
+            );
+        }
+    }
+}
