@@ -5,11 +5,18 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+echo "== the Khronos glTF-Validator (npm, pinned by package-lock.json) for marey-io's write tests"
+if command -v npm >/dev/null; then
+    (cd crates/marey-io/tests/validator && npm ci --silent --no-audit --no-fund)
+else
+    echo "npm not found: the glTF-Validator checks will say they skipped"
+fi
+
 echo "== rust: fmt, clippy, test, doc"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --exclude marey-py --locked
-RUSTDOCFLAGS="-D warnings" cargo doc -p marey --no-deps --locked
+RUSTDOCFLAGS="-D warnings" cargo doc -p marey -p marey-io --no-deps --locked
 
 echo "== python: wheel into a fresh venv"
 VENV=build/venv

@@ -25,7 +25,7 @@ fn slice1<'a>(a: &'a PyReadonlyArray1<'_, f64>, what: &str) -> PyResult<&'a [f64
 
 /// Splits `n` rows into `groups` equal runs; the run length, or a `ValueError`.
 fn run_length(n: usize, groups: usize, what: &str) -> PyResult<usize> {
-    if groups == 0 || n % groups != 0 {
+    if groups == 0 || !n.is_multiple_of(groups) {
         return Err(PyValueError::new_err(format!(
             "expected the {n} rows of `{what}` to split into {groups} equal sequences"
         )));

@@ -136,7 +136,7 @@ pub fn local_to_model_batch(
             false,
         ));
     }
-    if local.len() % j != 0 {
+    if !local.len().is_multiple_of(j) {
         return Err(Error::Length {
             what: "local",
             expected: format!("a multiple of {j} (frames x joints)"),
