@@ -58,9 +58,9 @@ def main() -> None:
     vectors = rng.normal(size=(n, 3))
     key_times = np.sort(rng.uniform(0, 100, size=args.keys))
     key_times[0], key_times[-1] = 0.0, 100.0
-    # A smooth random walk (about 0.35 rad between keys), as motion data is: random rotations
+    # A smooth random walk (about 0.1 rad between keys), as motion data is: random rotations
     # at every key make scipy's spline iteration diverge.
-    key_quats = SR.from_euler("xyz", np.cumsum(rng.normal(0, 0.2, size=(args.keys, 3)), axis=0)).as_quat()
+    key_quats = SR.from_euler("xyz", np.cumsum(rng.normal(0, 0.05, size=(args.keys, 3)), axis=0)).as_quat()
     sample_times = np.sort(rng.uniform(0, 100, size=n))
 
     s1, s2 = SR.from_quat(quats), SR.from_quat(quats2)

@@ -1,12 +1,30 @@
 //! `marey`: the command line.
 //!
-//! `marey demo` prints the lecture's interpolation chapter worked out by the engine: the quiz
-//! rotations, lerp against slerp, and a Hermite curve with its velocity. Exit status 0 on
-//! success, 1 on a user error with a one-line message.
+//! - `marey demo` prints the lecture's interpolation chapter worked out by the engine: the quiz
+//!   rotations, lerp against slerp, and a Hermite curve with its velocity.
+//! - `marey inspect FILE`: the skeleton tree, clips, skins, meshes and warnings of a BVH, `.gltf`
+//!   or `.glb` file.
+//! - `marey sample FILE [--clip C] --time T [--format json|table]`: local and world transforms of
+//!   every node at one time.
+//! - `marey convert IN OUT [--fps F]`: between BVH, `.gltf` and `.glb`.
+//! - `marey fk FILE [--clip C] [--fps F] --out FILE.npy|.csv|.json`: world positions of every
+//!   joint on every frame.
+//!
+//! Nodes are listed by their index in the file (glTF node index; BVH joint order with End Sites
+//! as joints named `<parent>_end`). Wherever a command takes a joint it accepts a name or `#N`
+//! (a node index). Exit status 0 on success, 1 on a user error with a one-line message
+//! `marey: <file>: <problem>`.
 
-use clap::{Parser, Subcommand};
+use std::path::{Path, PathBuf};
 
+use anyhow::anyhow;
+use clap::{Parser, Subcommand, ValueEnum};
+
+mod convert;
 mod demo;
+mod fk;
+mod inspect;
+mod sample;
 
 /// marey: character-animation kinematics.
 #[derive(Parser)]
@@ -16,20 +34,245 @@ struct Cli {
     command: Command,
 }
 
+/// How `sample` prints its result.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+pub enum Format {
+    /// One JSON object (the stable, scriptable form).
+    Json,
+    /// An aligned text table.
+    Table,
+}
+
 #[derive(Subcommand)]
 enum Command {
     /// Print the built-in demonstration: the lecture's quiz rotations, lerp against slerp as a
     /// table, and a Hermite curve sampled with its velocity.
     Demo,
+    /// Show a file's skeleton tree (with node indices), clips (durations, key counts,
+    /// interpolation kinds), skins, meshes and every warning found while reading it.
+    Inspect {
+        /// A .bvh, .gltf or .glb file.
+        file: PathBuf,
+    },
+    /// Local TRS and world matrix (column-major) of every node at one clip time.
+    Sample {
+        /// A .bvh, .gltf or .glb file.
+        file: PathBuf,
+        /// The clip, by name or index (default: the first clip).
+        #[arg(long, value_name = "NAME|INDEX")]
+        clip: Option<String>,
+        /// Clip time in seconds.
+        #[arg(long, value_name = "T", allow_negative_numbers = true)]
+        time: f64,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "table")]
+        format: Format,
+        /// Only list these nodes (a name or #N, repeatable); default every node.
+        #[arg(long, value_name = "NAME|#N")]
+        joint: Vec<String>,
+    },
+    /// Convert between BVH, .gltf and .glb (by the extensions), resampling on request.
+    Convert {
+        /// Input: a .bvh, .gltf or .glb file.
+        input: PathBuf,
+        /// Output: a .bvh, .gltf or .glb file name.
+        output: PathBuf,
+        /// Resample every clip at this many frames per second (BVH output: default the clip's
+        /// natural frame rate).
+        #[arg(long, value_name = "F", allow_negative_numbers = true)]
+        fps: Option<f64>,
+        /// For BVH output, which holds one clip: the clip by name or index (default the first).
+        #[arg(long, value_name = "NAME|INDEX")]
+        clip: Option<String>,
+    },
+    /// World positions of every joint on every frame of a clip, to .npy (float64, shape
+    /// (frames, joints, 3), joints in node-index order), .csv or .json.
+    Fk {
+        /// A .bvh, .gltf or .glb file.
+        file: PathBuf,
+        /// The clip, by name or index (default: the first clip).
+        #[arg(long, value_name = "NAME|INDEX")]
+        clip: Option<String>,
+        /// Frames per second (default: the clip's natural rate: BVH's frame time, or the key
+        /// spacing of a baked clip).
+        #[arg(long, value_name = "F", allow_negative_numbers = true)]
+        fps: Option<f64>,
+        /// Output file: .npy, .csv or .json (written atomically).
+        #[arg(long, value_name = "FILE")]
+        out: PathBuf,
+    },
+}
+
+/// A user error naming the file: `<file>: <problem>`.
+pub fn user_error(path: &Path, problem: impl std::fmt::Display) -> anyhow::Error {
+    anyhow!("{}: {problem}", path.display())
+}
+
+/// A marey-io error as a one-line message (its text already names the file and place).
+pub fn io_error(error: marey_io::Error) -> anyhow::Error {
+    anyhow!("{error}")
+}
+
+/// Loads a scene, refusing extensions other than .bvh, .gltf and .glb up front.
+pub fn load(path: &Path) -> anyhow::Result<marey_io::Scene> {
+    check_extension(path, &["bvh", "gltf", "glb"])?;
+    marey_io::load(path).map_err(io_error)
+}
+
+/// The lower-case extension of `path` if it is one of `allowed`, else a user error.
+pub fn check_extension(path: &Path, allowed: &[&str]) -> anyhow::Result<String> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
+    match ext {
+        Some(e) if allowed.contains(&e.as_str()) => Ok(e),
+        _ => {
+            let list: Vec<String> = allowed.iter().map(|a| format!(".{a}")).collect();
+            Err(user_error(
+                path,
+                format!("unknown extension: expected {}", list.join(", ")),
+            ))
+        }
+    }
+}
+
+/// The clip index given by name or index (`None`: the first clip); `Ok(None)` when the file has
+/// no clips and none was asked for.
+pub fn pick_clip(
+    scene: &marey_io::Scene,
+    path: &Path,
+    clip: Option<&str>,
+) -> anyhow::Result<Option<usize>> {
+    match clip {
+        None if scene.clips.is_empty() => Ok(None),
+        None => Ok(Some(0)),
+        Some(c) => scene.find_clip(c).map(Some).ok_or_else(|| {
+            let names: Vec<String> = scene
+                .clips
+                .iter()
+                .enumerate()
+                .map(|(i, c)| format!("{i} {:?}", c.name()))
+                .collect();
+            if names.is_empty() {
+                user_error(path, format!("no clip {c:?}: the file has no clips"))
+            } else {
+                user_error(
+                    path,
+                    format!("no clip {c:?}: the file has {}", names.join(", ")),
+                )
+            }
+        }),
+    }
+}
+
+/// The runtime joint of a node given by name or `#N`.
+pub fn pick_joint(scene: &marey_io::Scene, path: &Path, joint: &str) -> anyhow::Result<usize> {
+    scene.find_joint(joint).ok_or_else(|| {
+        user_error(
+            path,
+            format!(
+                "no node {joint:?}: give a name or #N with N < {}",
+                scene.skeleton.num_joints()
+            ),
+        )
+    })
+}
+
+/// A frame rate as a frame time, refusing rates that are not positive and finite.
+pub fn frame_time(path: &Path, fps: Option<f64>) -> anyhow::Result<Option<f64>> {
+    match fps {
+        None => Ok(None),
+        Some(f) if f.is_finite() && f > 0.0 => Ok(Some(1.0 / f)),
+        Some(f) => Err(user_error(
+            path,
+            format!("--fps {f}: expected a positive number of frames per second"),
+        )),
+    }
+}
+
+/// The node name to print: the name, or `#N` when it is empty.
+pub fn display_name(scene: &marey_io::Scene, j: usize) -> String {
+    match scene.skeleton.name(j) {
+        Some(n) if !n.is_empty() => n.to_string(),
+        _ => format!("#{}", scene.skeleton.raw_index(j)),
+    }
+}
+
+fn run(command: Command) -> anyhow::Result<()> {
+    let mut out = std::io::stdout().lock();
+    match command {
+        Command::Demo => demo::run(&mut out),
+        Command::Inspect { file } => inspect::run(&file, &mut out),
+        Command::Sample {
+            file,
+            clip,
+            time,
+            format,
+            joint,
+        } => sample::run(&file, clip.as_deref(), time, format, &joint, &mut out),
+        Command::Convert {
+            input,
+            output,
+            fps,
+            clip,
+        } => convert::run(&input, &output, fps, clip.as_deref()),
+        Command::Fk {
+            file,
+            clip,
+            fps,
+            out: dest,
+        } => fk::run(&file, clip.as_deref(), fps, &dest),
+    }
 }
 
 fn main() {
-    let cli = Cli::parse();
-    let result = match cli.command {
-        Command::Demo => demo::run(&mut std::io::stdout().lock()),
+    // A bug must still end in one line, not a backtrace.
+    std::panic::set_hook(Box::new(|info| {
+        let msg = info.to_string().replace('\n', " ");
+        eprintln!("marey: internal error: {msg}");
+    }));
+    let cli = match Cli::try_parse() {
+        Ok(cli) => cli,
+        Err(e) if !e.use_stderr() => {
+            // --help, --version
+            let _ = e.print();
+            std::process::exit(0);
+        }
+        Err(e) => {
+            // clap's message without its usage and tip lines, on one line.
+            let text = e.to_string();
+            let body = text.split("\nUsage:").next().unwrap_or("");
+            let body: Vec<&str> = body
+                .lines()
+                .map(str::trim)
+                .filter(|l| {
+                    !l.is_empty()
+                        && !l.starts_with("tip:")
+                        && !l.starts_with("For more information")
+                })
+                .collect();
+            let body = body.join(" ");
+            let body = body.strip_prefix("error: ").unwrap_or(&body);
+            eprintln!("marey: {body} (see marey --help)");
+            std::process::exit(1);
+        }
     };
-    if let Err(error) = result {
-        eprintln!("marey: {error:#}");
-        std::process::exit(1);
+    let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli.command)));
+    match result {
+        Ok(Ok(())) => {}
+        Ok(Err(error))
+            if error
+                .downcast_ref::<std::io::Error>()
+                .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe) =>
+        {
+            // The reader went away (`marey sample ... | head`): not an error.
+        }
+        Ok(Err(error)) => {
+            let msg = format!("{error:#}").replace('\n', " ");
+            eprintln!("marey: {msg}");
+            std::process::exit(1);
+        }
+        Err(_) => std::process::exit(1),
     }
 }

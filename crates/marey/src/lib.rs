@@ -12,8 +12,8 @@
 //! Stated once, used everywhere:
 //!
 //! - **Vectors are columns**; a matrix acts on the left: `v' = M v`. glam types store matrices
-//!   column-major. Batch functions over plain arrays (`[[Real; 3]; 3]`) store them **row-major**,
-//!   `m[row][col]`, the layout of a C-contiguous numpy `(..., 3, 3)` array.
+//!   column-major. Batch functions over plain arrays (`[Real; 9]`) store them **row-major**,
+//!   `m[3 * row + col]`, the layout of a C-contiguous numpy `(..., 3, 3)` array.
 //! - **Quaternions are `(x, y, z, w)`**, scalar last, as glam, glTF and scipy store them. The unit
 //!   quaternion `q = (sin(θ/2) n, cos(θ/2))` rotates by the angle `θ` about the unit axis `n`
 //!   (right-hand rule), `v' = q v q⁻¹`. `q` and `-q` are the same rotation.

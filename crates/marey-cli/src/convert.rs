@@ -1,0 +1,35 @@
+//! `marey convert`: between BVH, `.gltf` and `.glb`, resampling on request.
+
+use std::path::Path;
+
+use anyhow::Result;
+
+use crate::{check_extension, frame_time, io_error, load, pick_clip};
+
+/// Runs `marey convert`: reads `input`, writes `output` (format by extension, atomically),
+/// resampled every `1 / fps` seconds when asked; warnings go to stderr.
+pub fn run(input: &Path, output: &Path, fps: Option<f64>, clip: Option<&str>) -> Result<()> {
+    let ext = check_extension(output, &["bvh", "gltf", "glb"])?;
+    let frame_time = frame_time(input, fps)?;
+    let scene = load(input)?;
+    let clip = pick_clip(&scene, input, clip)?.unwrap_or(0);
+    let options = marey_io::SaveOptions {
+        clip,
+        frame_time,
+        ..Default::default()
+    };
+    let mut warnings = scene.warnings.clone();
+    warnings.extend(marey_io::save(output, &scene, &options).map_err(io_error)?);
+    for w in &warnings {
+        eprintln!("marey: warning: {}", w.replace('\n', " "));
+    }
+    if ext == "bvh" && scene.clips.len() > 1 {
+        eprintln!(
+            "marey: note: {}: BVH holds one clip; wrote clip {clip} {:?} of {}",
+            output.display(),
+            scene.clips[clip].name(),
+            scene.clips.len()
+        );
+    }
+    Ok(())
+}

@@ -1,0 +1,232 @@
+//! `marey fk`: world positions of every joint on every frame of a clip.
+//!
+//! Frames are at `0, dt, 2 dt, ...` over `[0, duration]` (a last frame within a thousandth of a
+//! frame past the end included), `dt = 1 / fps` or the clip's natural frame time (BVH's frame
+//! time; a baked clip's key spacing). Joints are every node of the file in node-index order.
+//!
+//! - `.npy`: NPY 1.0, `'<f8'`, shape `(frames, joints, 3)`, C order.
+//! - `.csv`: a header `frame,time,<name>.x,<name>.y,<name>.z,...` (`#N` for unnamed nodes), then
+//!   one row per frame.
+//! - `.json`: `{"clip", "frame_time", "times": [F], "joints": [{"index", "name", "parent"}],
+//!   "positions": [F][J][3]}`.
+//!
+//! Every output is written atomically (temporary file in the same directory, then renamed).
+
+use std::fmt::Write as _;
+use std::io::IsTerminal;
+use std::path::Path;
+
+use anyhow::Result;
+use indicatif::{ProgressBar, ProgressStyle};
+use marey::f64::anim::{local_to_model_batch, Transform};
+use marey::f64::Mat4;
+use serde_json::json;
+
+use crate::{check_extension, display_name, frame_time, io_error, load, pick_clip, user_error};
+
+/// Frames per progress step.
+const CHUNK: usize = 256;
+
+/// Work (joint-frames) above which a progress bar is shown (when stderr is a terminal).
+const LONG_WORK: usize = 200_000;
+
+/// World positions, frame-major, joints in raw order: `out[(f * J + raw) * 3 + axis]`.
+pub struct Positions {
+    /// Frame times, seconds.
+    pub times: Vec<f64>,
+    /// Number of joints.
+    pub joints: usize,
+    /// The positions.
+    pub values: Vec<f64>,
+}
+
+/// The frame times `0, dt, ...` covering `[0, duration]`, as marey-io samples them.
+fn frame_times(duration: f64, dt: f64) -> Vec<f64> {
+    let n = ((duration / dt) + 1e-3).floor() as usize + 1;
+    (0..n).map(|f| f as f64 * dt).collect()
+}
+
+/// World positions of every joint of `scene` over clip `clip` (rest pose, one frame, for `None`).
+pub fn positions(
+    scene: &marey_io::Scene,
+    path: &Path,
+    clip: Option<usize>,
+    dt: Option<f64>,
+) -> Result<Positions> {
+    let sk = &scene.skeleton;
+    let nj = sk.num_joints();
+    let times = match clip {
+        None => vec![0.0],
+        Some(c) => {
+            let clip = &scene.clips[c];
+            let dt = dt.unwrap_or_else(|| marey_io::convert::natural_frame_time(scene, clip));
+            let frames = (clip.duration() / dt) + 1.0;
+            if !(frames.is_finite() && frames <= 10_000_000.0) {
+                return Err(user_error(
+                    path,
+                    format!(
+                        "{frames:.0} frames at {dt} s over {} s is too many",
+                        clip.duration()
+                    ),
+                ));
+            }
+            frame_times(clip.duration(), dt)
+        }
+    };
+    let nf = times.len();
+    let bar = if nf * nj >= LONG_WORK && std::io::stderr().is_terminal() {
+        let b = ProgressBar::new(nf as u64);
+        if let Ok(style) =
+            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames ({eta})")
+        {
+            b.set_style(style.progress_chars("=> "));
+        }
+        b.set_message("fk");
+        b
+    } else {
+        ProgressBar::hidden()
+    };
+    let mut values = vec![0.0; nf * nj * 3];
+    let mut local = vec![Transform::IDENTITY; CHUNK.min(nf) * nj];
+    let mut world = vec![Mat4::IDENTITY; CHUNK.min(nf) * nj];
+    let to_raw: Vec<usize> = (0..nj).map(|j| sk.raw_index(j)).collect();
+    for (ci, chunk) in times.chunks(CHUNK).enumerate() {
+        let k = chunk.len() * nj;
+        let (local, world) = (&mut local[..k], &mut world[..k]);
+        match clip {
+            Some(c) => {
+                let clip = &scene.clips[c];
+                clip.sample_many(chunk, sk.rest_pose(), local)
+                    .map_err(|e| {
+                        user_error(path, format!("sampling clip {:?}: {e}", clip.name()))
+                    })?;
+            }
+            None => local.copy_from_slice(sk.rest_pose()),
+        }
+        local_to_model_batch(sk, local, &[Mat4::IDENTITY], world)
+            .map_err(|e| user_error(path, format!("forward kinematics: {e}")))?;
+        let f0 = ci * CHUNK;
+        for (i, m) in world.iter().enumerate() {
+            let (f, j) = (f0 + i / nj, i % nj);
+            let o = (f * nj + to_raw[j]) * 3;
+            values[o..o + 3].copy_from_slice(&[m.w_axis.x, m.w_axis.y, m.w_axis.z]);
+        }
+        bar.inc(chunk.len() as u64);
+    }
+    bar.finish_and_clear();
+    Ok(Positions {
+        times,
+        joints: nj,
+        values,
+    })
+}
+
+/// The bytes of an NPY 1.0 file of `values` (float64, little-endian, C order) with `shape`.
+pub fn npy_bytes(values: &[f64], shape: &[usize]) -> Vec<u8> {
+    let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
+    let shape_text = if dims.len() == 1 {
+        format!("({},)", dims[0])
+    } else {
+        format!("({})", dims.join(", "))
+    };
+    let mut header = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': {shape_text}, }}");
+    // magic (6) + version (2) + header length (2) + header, padded with spaces and ended with
+    // '\n' to a multiple of 64 bytes.
+    let total = (10 + header.len() + 1).div_ceil(64) * 64;
+    while 10 + header.len() + 1 < total {
+        header.push(' ');
+    }
+    header.push('\n');
+    let mut bytes = Vec::with_capacity(total + values.len() * 8);
+    bytes.extend_from_slice(b"\x93NUMPY\x01\x00");
+    bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
+    bytes.extend_from_slice(header.as_bytes());
+    for v in values {
+        bytes.extend_from_slice(&v.to_le_bytes());
+    }
+    bytes
+}
+
+/// A CSV field, quoted when it holds a comma, quote or line break.
+fn csv_field(s: &str) -> String {
+    if s.contains([',', '"', '\n', '\r']) {
+        format!("\"{}\"", s.replace('"', "\"\""))
+    } else {
+        s.to_string()
+    }
+}
+
+/// Runs `marey fk`.
+pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Result<()> {
+    let ext = check_extension(dest, &["npy", "csv", "json"])?;
+    let dt = frame_time(path, fps)?;
+    let scene = load(path)?;
+    let clip = pick_clip(&scene, path, clip)?;
+    let p = positions(&scene, path, clip, dt)?;
+    let sk = &scene.skeleton;
+    let nj = p.joints;
+    let nf = p.times.len();
+    // Runtime joint of each raw index.
+    let by_raw: Vec<usize> = (0..nj)
+        .map(|r| {
+            sk.from_raw_index(r)
+                .ok_or_else(|| user_error(path, format!("node {r} is not in the skeleton")))
+        })
+        .collect::<Result<_>>()?;
+    let bytes = match ext.as_str() {
+        "npy" => npy_bytes(&p.values, &[nf, nj, 3]),
+        "csv" => {
+            let mut s = String::from("frame,time");
+            for &j in &by_raw {
+                let name = display_name(&scene, j);
+                for axis in ["x", "y", "z"] {
+                    write!(s, ",{}", csv_field(&format!("{name}.{axis}")))?;
+                }
+            }
+            s.push('\n');
+            for (f, t) in p.times.iter().enumerate() {
+                write!(s, "{f},{t}")?;
+                for v in &p.values[f * nj * 3..(f + 1) * nj * 3] {
+                    write!(s, ",{v}")?;
+                }
+                s.push('\n');
+            }
+            s.into_bytes()
+        }
+        _ => {
+            let joints: Vec<_> = by_raw
+                .iter()
+                .enumerate()
+                .map(|(raw, &j)| {
+                    json!({
+                        "index": raw,
+                        "name": sk.name(j).unwrap_or(""),
+                        "parent": sk.parent(j).map_or(-1, |q| sk.raw_index(q) as i64),
+                    })
+                })
+                .collect();
+            let positions: Vec<Vec<[f64; 3]>> = (0..nf)
+                .map(|f| {
+                    (0..nj)
+                        .map(|r| {
+                            let o = (f * nj + r) * 3;
+                            [p.values[o], p.values[o + 1], p.values[o + 2]]
+                        })
+                        .collect()
+                })
+                .collect();
+            let frame_time = if nf > 1 { p.times[1] - p.times[0] } else { 0.0 };
+            let doc = json!({
+                "clip": clip.map(|c| scene.clips[c].name()),
+                "frame_time": frame_time,
+                "times": p.times,
+                "joints": joints,
+                "positions": positions,
+            });
+            let mut b = serde_json::to_vec(&doc)?;
+            b.push(b'\n');
+            b
+        }
+    };
+    marey_io::write_atomic(dest, &bytes).map_err(io_error)
+}

@@ -1,0 +1,152 @@
+//! `marey sample`: local TRS and world matrix of every node at one clip time.
+//!
+//! JSON (stable; scripts and tests rely on it): `{"clip": NAME, "time": T, "nodes": [{"index":
+//! I, "name": N, "parent": P, "local": {"translation": [x,y,z], "rotation": [x,y,z,w], "scale":
+//! [x,y,z]}, "world": [16 numbers, column-major]}]}`, nodes in node-index order (glTF node
+//! index; BVH joint order, End Sites included), `parent` -1 for a root, `clip` null for a file
+//! without clips (the rest pose is listed).
+
+use std::fmt::Write as _;
+use std::io::Write;
+use std::path::Path;
+
+use anyhow::Result;
+use marey::f64::anim::{local_to_model, Transform};
+use marey::f64::Mat4;
+
+use crate::{display_name, load, pick_clip, pick_joint, user_error, Format};
+
+/// Local poses and world matrices (runtime order) of `scene` at `time` in clip `clip` (the rest
+/// pose for `None`).
+pub fn pose_at(
+    scene: &marey_io::Scene,
+    path: &Path,
+    clip: Option<usize>,
+    time: f64,
+) -> Result<(Vec<Transform>, Vec<Mat4>)> {
+    let sk = &scene.skeleton;
+    let n = sk.num_joints();
+    let mut local = sk.rest_pose().to_vec();
+    if let Some(c) = clip {
+        let clip = &scene.clips[c];
+        clip.sample(time, sk.rest_pose(), &mut local)
+            .map_err(|e| user_error(path, format!("sampling clip {:?}: {e}", clip.name())))?;
+    }
+    let mut world = vec![Mat4::IDENTITY; n];
+    local_to_model(sk, &local, Mat4::IDENTITY, &mut world)
+        .map_err(|e| user_error(path, format!("forward kinematics: {e}")))?;
+    Ok((local, world))
+}
+
+/// A JSON array of numbers (non-finite ones as `null`).
+fn numbers(values: &[f64]) -> Result<String> {
+    Ok(serde_json::to_string(values)?.replace(',', ", "))
+}
+
+/// Runs `marey sample`.
+pub fn run(
+    path: &Path,
+    clip: Option<&str>,
+    time: f64,
+    format: Format,
+    joints: &[String],
+    out: &mut impl Write,
+) -> Result<()> {
+    if !time.is_finite() {
+        return Err(user_error(
+            path,
+            format!("--time {time}: expected a finite number of seconds"),
+        ));
+    }
+    let scene = load(path)?;
+    let clip = pick_clip(&scene, path, clip)?;
+    let sk = &scene.skeleton;
+    let n = sk.num_joints();
+    // Nodes to list, as raw (file) indices, in file order unless chosen.
+    let raws: Vec<usize> = if joints.is_empty() {
+        (0..n).collect()
+    } else {
+        joints
+            .iter()
+            .map(|j| pick_joint(&scene, path, j).map(|r| sk.raw_index(r)))
+            .collect::<Result<_>>()?
+    };
+    let (local, world) = pose_at(&scene, path, clip, time)?;
+    let runtime = |raw: usize| {
+        sk.from_raw_index(raw)
+            .ok_or_else(|| user_error(path, format!("node {raw} is not in the skeleton")))
+    };
+    let clip_name = clip.map(|c| scene.clips[c].name().to_string());
+    match format {
+        Format::Json => {
+            // Written by hand so that the keys keep the documented order.
+            let mut s = String::with_capacity(256 * raws.len() + 64);
+            s.push_str("{\"clip\": ");
+            s.push_str(&serde_json::to_string(&clip_name)?);
+            s.push_str(", \"time\": ");
+            s.push_str(&serde_json::to_string(&time)?);
+            s.push_str(", \"nodes\": [");
+            for (i, &raw) in raws.iter().enumerate() {
+                let j = runtime(raw)?;
+                let p = &local[j];
+                let parent = sk.parent(j).map_or(-1, |p| sk.raw_index(p) as i64);
+                if i > 0 {
+                    s.push_str(", ");
+                }
+                write!(
+                    s,
+                    "{{\"index\": {raw}, \"name\": {}, \"parent\": {parent}, \"local\": \
+                     {{\"translation\": {}, \"rotation\": {}, \"scale\": {}}}, \"world\": {}}}",
+                    serde_json::to_string(sk.name(j).unwrap_or(""))?,
+                    numbers(&p.translation.to_array())?,
+                    numbers(&p.rotation.to_array())?,
+                    numbers(&p.scale.to_array())?,
+                    numbers(&world[j].to_cols_array())?,
+                )?;
+            }
+            s.push_str("]}\n");
+            out.write_all(s.as_bytes())?;
+        }
+        Format::Table => {
+            writeln!(
+                out,
+                "{}: clip {}, t = {time} s",
+                path.display(),
+                clip_name.map_or("(none: rest pose)".to_string(), |c| format!("{c:?}"))
+            )?;
+            let head = format!(
+                "{:>5} {:<24} {:>6}  {:<32} {:<42} {:<32} {:<32}",
+                "index",
+                "name",
+                "parent",
+                "local translation",
+                "local rotation (x, y, z, w)",
+                "local scale",
+                "world position"
+            );
+            writeln!(out, "{}", head.trim_end())?;
+            let v3 = |v: [f64; 3]| format!("{:.6} {:.6} {:.6}", v[0], v[1], v[2]);
+            for &raw in &raws {
+                let j = runtime(raw)?;
+                let p = &local[j];
+                let parent = sk
+                    .parent(j)
+                    .map_or("-".to_string(), |p| sk.raw_index(p).to_string());
+                let q = p.rotation.to_array();
+                let w = world[j].w_axis;
+                let line = format!(
+                    "{:>5} {:<24} {:>6}  {:<32} {:<42} {:<32} {:<32}",
+                    raw,
+                    display_name(&scene, j),
+                    parent,
+                    v3(p.translation.to_array()),
+                    format!("{:.6} {:.6} {:.6} {:.6}", q[0], q[1], q[2], q[3]),
+                    v3(p.scale.to_array()),
+                    v3([w.x, w.y, w.z]),
+                );
+                writeln!(out, "{}", line.trim_end())?;
+            }
+        }
+    }
+    Ok(())
+}
