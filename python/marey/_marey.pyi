@@ -153,3 +153,94 @@ class ArcLengthCore:
 
 def basis_matrix(name: str) -> list[list[float]]: ...
 def basis_conversion(from_: str, to: str) -> list[list[float]]: ...
+
+# --- scene.rs ------------------------------------------------------------------------------
+
+from typing import final as _final_scene
+
+_SF = npt.NDArray[np.float64]
+_SI = npt.NDArray[np.int64]
+
+@_final_scene
+class SkeletonCore:
+    @property
+    def num_joints(self) -> int: ...
+    @property
+    def names(self) -> list[str]: ...
+    @property
+    def parents(self) -> _SI: ...
+    @property
+    def raw_order(self) -> _SI: ...
+    @property
+    def subtree_end(self) -> _SI: ...
+    def rest_pose(self) -> tuple[_SF, _SF, _SF]: ...
+    def find(self, name: str) -> int | None: ...
+    def joint_of_raw(self, raw: int) -> int | None: ...
+    def world(
+        self,
+        translations: _SF,
+        rotations: _SF,
+        scales: _SF,
+        roots: _SF,
+        out_matrices: _SF | None = None,
+        out_positions: _SF | None = None,
+    ) -> None: ...
+
+@_final_scene
+class ClipCore:
+    @property
+    def name(self) -> str: ...
+    @property
+    def duration(self) -> float: ...
+    @property
+    def start(self) -> float: ...
+    @property
+    def num_joints(self) -> int: ...
+    @property
+    def num_morph_tracks(self) -> int: ...
+    def animated(self, channel: str) -> list[int]: ...
+    def track(self, joint: int, channel: str) -> tuple[str, _SF, _SF] | None: ...
+    def sample(
+        self,
+        skeleton: SkeletonCore,
+        times: _SF,
+        out_translations: _SF,
+        out_rotations: _SF,
+        out_scales: _SF,
+    ) -> None: ...
+    def world(
+        self,
+        skeleton: SkeletonCore,
+        times: _SF,
+        roots: _SF,
+        out_matrices: _SF | None = None,
+        out_positions: _SF | None = None,
+    ) -> None: ...
+
+@_final_scene
+class SkinCore:
+    @property
+    def name(self) -> str: ...
+    @property
+    def joints(self) -> _SI: ...
+    def inverse_bind_matrices(self) -> _SF: ...
+    def bind_pose(self) -> _SF: ...
+    def skinning_matrices(self, models: _SF, joints: int, out: _SF) -> None: ...
+
+def load_file(
+    path: str, position_mode: str = "replace"
+) -> tuple[
+    SkeletonCore, list[ClipCore], list[SkinCore], list[str], str, float | None, list[str]
+]: ...
+def save_file(
+    path: str,
+    skeleton: SkeletonCore,
+    clips: list[ClipCore],
+    skins: list[SkinCore],
+    clip: int = 0,
+    frame_time: float | None = None,
+    source_frame_time: float | None = None,
+    rotation_order: str | None = None,
+    positions: str = "animated",
+    embed: bool = False,
+) -> list[str]: ...

@@ -11,6 +11,7 @@ mod convert;
 mod curves;
 mod interp;
 mod rotation;
+mod scene;
 
 /// The extension module.
 #[pymodule]
@@ -19,5 +20,6 @@ fn _marey(m: &Bound<'_, PyModule>) -> PyResult<()> {
     rotation::register(m)?;
     interp::register(m)?;
     curves::register(m)?;
+    scene::register(m)?;
     Ok(())
 }

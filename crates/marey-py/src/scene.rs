@@ -1,0 +1,818 @@
+//! Bindings: animation files, skeletons, clips and skins (`marey_io`, `marey::f64::anim`), behind
+//! `marey.load`, `marey.save`, `marey.Scene`, `marey.Skeleton`, `marey.Clip` and `marey.Skin`
+//! (`python/marey/_scene.py`).
+//!
+//! Three opaque classes hold the engine's runtime data: `SkeletonCore`, `ClipCore`, `SkinCore`.
+//! Poses cross as flat, C-contiguous float64 rows in runtime (depth-first) joint order,
+//! frame-major (`row = frame * J + joint`): translations `(N, 3)`, rotations `(N, 4)` `(x, y, z,
+//! w)`, scales `(N, 3)`; 4 x 4 matrices as `(N, 16)` rows in numpy's row-major layout
+//! (`m[4 * row + col]`, column vectors, translation in the last column). Outputs are preallocated
+//! by the Python layer; batch work (sampling, forward kinematics) runs with the GIL released, in
+//! parallel over blocks of frames small enough for a block's poses and matrices to stay in cache
+//! (whole-clip intermediates made FK memory-bound: 6x slower on 01_01.bvh); within a block the
+//! engine does the work: `Clip::sample_forward` with one cursor per block (no binary search for
+//! increasing times; the same values for any order) and `local_to_model_batch`. File errors keep
+//! marey-io's message (file, place, found, expected): I/O problems become `OSError`
+//! (`FileNotFoundError`, `PermissionError`), bad content `ValueError`.
+
+use marey::f64::anim::{
+    local_to_model_batch, Clip, Interpolation, SamplingCursor, Skeleton, Skin, Track, Transform,
+};
+use marey::f64::{Mat4, Quat, Vec3};
+use marey_io::{
+    BvhLayout, GltfWriteOptions, PositionChannels, PositionMode, SaveOptions, Scene, SceneRoots,
+    Source,
+};
+use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray2};
+use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyValueError};
+use pyo3::prelude::*;
+
+use crate::convert::{rows, rows_mut, IntoPy};
+
+/// Maps a marey-io error to `OSError` (I/O) or `ValueError` (content), keeping its message.
+fn io_err(e: marey_io::Error) -> PyErr {
+    let msg = e.to_string();
+    match &e {
+        marey_io::Error::Io { source, .. } => match source.kind() {
+            std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(msg),
+            std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(msg),
+            _ => PyOSError::new_err(msg),
+        },
+        _ => PyValueError::new_err(msg),
+    }
+}
+
+fn slice<'a>(a: &'a PyReadonlyArray1<'_, f64>, what: &str) -> PyResult<&'a [f64]> {
+    a.as_slice()
+        .map_err(|_| PyValueError::new_err(format!("`{what}` must be a C-contiguous 1-D array")))
+}
+
+fn rows_of(what: &str, found: usize, expected: usize) -> PyResult<()> {
+    if found == expected {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(format!(
+            "Expected `{what}` to have {expected} rows, got {found}."
+        )))
+    }
+}
+
+/// Row-major 16 numbers to a glam matrix.
+fn mat_from_rows(m: &[f64; 16]) -> Mat4 {
+    Mat4::from_cols_array(m).transpose()
+}
+
+/// A glam matrix to row-major 16 numbers.
+fn mat_to_rows(m: &Mat4) -> [f64; 16] {
+    m.transpose().to_cols_array()
+}
+
+/// Flat `(x, y, z)` values of vectors.
+fn flat3(v: impl ExactSizeIterator<Item = Vec3>) -> Vec<f64> {
+    let mut out = Vec::with_capacity(3 * v.len());
+    for x in v {
+        out.extend_from_slice(&x.to_array());
+    }
+    out
+}
+
+/// Flat `(x, y, z, w)` values of quaternions.
+fn flat4(v: impl ExactSizeIterator<Item = Quat>) -> Vec<f64> {
+    let mut out = Vec::with_capacity(4 * v.len());
+    for x in v {
+        out.extend_from_slice(&x.to_array());
+    }
+    out
+}
+
+/// Flat row-major matrices.
+fn flat16(v: impl ExactSizeIterator<Item = Mat4>) -> Vec<f64> {
+    let mut out = Vec::with_capacity(16 * v.len());
+    for m in v {
+        out.extend_from_slice(&mat_to_rows(&m));
+    }
+    out
+}
+
+/// Writes poses into the three output row sets.
+fn write_pose(poses: &[Transform], t: &mut [[f64; 3]], r: &mut [[f64; 4]], s: &mut [[f64; 3]]) {
+    for (((p, t), r), s) in poses.iter().zip(t).zip(r).zip(s) {
+        *t = p.translation.to_array();
+        *r = p.rotation.to_array();
+        *s = p.scale.to_array();
+    }
+}
+
+/// Writes model matrices (row-major) and/or their translation columns.
+fn write_models(
+    models: &[Mat4],
+    matrices: Option<&mut [[f64; 16]]>,
+    positions: Option<&mut [[f64; 3]]>,
+) {
+    if let Some(out) = matrices {
+        for (o, m) in out.iter_mut().zip(models) {
+            *o = mat_to_rows(m);
+        }
+    }
+    if let Some(out) = positions {
+        for (o, m) in out.iter_mut().zip(models) {
+            *o = m.w_axis.truncate().to_array();
+        }
+    }
+}
+
+/// About this many joint-frames per block of [`by_blocks`]: small enough that a block's local
+/// poses (80 bytes each) and model matrices (128 bytes each) stay in a core's cache.
+const BLOCK: usize = 2048;
+
+/// Scratch buffers of one block.
+type Scratch = (Vec<Transform>, Vec<Mat4>);
+
+/// Runs `block(frames, scratch)` over `frames` frames of `joints` joints in blocks of about
+/// [`BLOCK`] joint-frames, in parallel over blocks, with buffers reused within each thread:
+/// `block` fills `scratch.1` with the block's model matrices (frame-major), which are then
+/// written to the block's rows of `matrices` and/or `positions`. Keeping a block's intermediate
+/// poses and matrices in cache instead of whole-clip arrays in memory is what makes batch FK
+/// fast; the engine's batch functions do the work within each block.
+fn by_blocks<F>(
+    frames: usize,
+    joints: usize,
+    matrices: Option<&mut [[f64; 16]]>,
+    positions: Option<&mut [[f64; 3]]>,
+    block: F,
+) -> marey::Result<()>
+where
+    F: Fn(std::ops::Range<usize>, &mut Scratch) -> marey::Result<()> + Sync,
+{
+    use rayon::prelude::*;
+    if frames == 0 || joints == 0 {
+        return Ok(());
+    }
+    let per = (BLOCK / joints).max(1);
+    let rows = per * joints;
+    let n = frames.div_ceil(per);
+    let mut om: Vec<Option<&mut [[f64; 16]]>> = match matrices {
+        Some(o) => o.chunks_mut(rows).map(Some).collect(),
+        None => (0..n).map(|_| None).collect(),
+    };
+    let mut op: Vec<Option<&mut [[f64; 3]]>> = match positions {
+        Some(o) => o.chunks_mut(rows).map(Some).collect(),
+        None => (0..n).map(|_| None).collect(),
+    };
+    om.resize_with(n, || None);
+    op.resize_with(n, || None);
+    om.into_par_iter().zip(op).enumerate().try_for_each_init(
+        || (Vec::new(), Vec::new()),
+        |scratch: &mut Scratch, (b, (m, p))| {
+            let range = b * per..((b + 1) * per).min(frames);
+            block(range, scratch)?;
+            write_models(&scratch.1, m, p);
+            Ok(())
+        },
+    )
+}
+
+/// The roots for frames `range`: all of them when there is one, else the range's own.
+fn roots_of(roots: &[Mat4], range: std::ops::Range<usize>) -> &[Mat4] {
+    if roots.len() == 1 {
+        roots
+    } else {
+        &roots[range]
+    }
+}
+
+/// The first non-finite time as the engine's error (blocks would report indices within a block).
+fn check_times(times: &[f64]) -> marey::Result<()> {
+    match times.iter().position(|t| !t.is_finite()) {
+        None => Ok(()),
+        Some(index) => Err(marey::Error::NonFinite {
+            what: "times",
+            index,
+            value: times[index],
+        }),
+    }
+}
+
+/// Samples one block of frames (`out`: `times.len() * J` poses) with the engine's forward
+/// sampler: each track's key search starts from the key of the previous frame, which for the
+/// usual increasing times avoids the binary search of [`Clip::sample_many`] (same values either
+/// way: `sample_forward` searches again when a time goes back). Blocks run in parallel.
+fn sample_block(
+    clip: &Clip,
+    times: &[f64],
+    rest: &[Transform],
+    out: &mut [Transform],
+) -> marey::Result<()> {
+    let j = rest.len();
+    if j == 0 {
+        return Ok(());
+    }
+    let mut cursor = SamplingCursor::new(clip);
+    for (&t, pose) in times.iter().zip(out.chunks_mut(j)) {
+        clip.sample_forward(t, &mut cursor, rest, pose)?;
+    }
+    Ok(())
+}
+
+fn interpolation_name(i: Interpolation) -> &'static str {
+    match i {
+        Interpolation::Step => "STEP",
+        Interpolation::Linear => "LINEAR",
+        Interpolation::CubicSpline => "CUBICSPLINE",
+    }
+}
+
+/// The runtime skeleton: joints in depth-first order, every parent before its children.
+#[pyclass(module = "marey._marey", frozen)]
+pub struct SkeletonCore {
+    inner: Skeleton,
+}
+
+/// Checks the shapes of a batch FK call and returns the number of frames.
+#[allow(clippy::too_many_arguments)]
+fn fk_frames(
+    joints: usize,
+    rows_local: usize,
+    roots: usize,
+    matrices: Option<usize>,
+    positions: Option<usize>,
+) -> PyResult<usize> {
+    if joints == 0 {
+        return Ok(0);
+    }
+    if !rows_local.is_multiple_of(joints) {
+        return Err(PyValueError::new_err(format!(
+            "Expected a multiple of {joints} (frames x joints) pose rows, got {rows_local}."
+        )));
+    }
+    let frames = rows_local / joints;
+    if roots != 1 && roots != frames {
+        return Err(PyValueError::new_err(format!(
+            "Expected `root` to hold 1 or {frames} matrices, got {roots}."
+        )));
+    }
+    if let Some(n) = matrices {
+        rows_of("out_matrices", n, rows_local)?;
+    }
+    if let Some(n) = positions {
+        rows_of("out_positions", n, rows_local)?;
+    }
+    Ok(frames)
+}
+
+#[pymethods]
+impl SkeletonCore {
+    /// The number of joints.
+    #[getter]
+    fn num_joints(&self) -> usize {
+        self.inner.num_joints()
+    }
+
+    /// Joint names, runtime order.
+    #[getter]
+    fn names(&self) -> Vec<String> {
+        self.inner.names().to_vec()
+    }
+
+    /// Parent of every joint (runtime indices), -1 for roots.
+    #[getter]
+    fn parents<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        PyArray1::from_vec(
+            py,
+            self.inner.parents().iter().map(|&p| i64::from(p)).collect(),
+        )
+    }
+
+    /// The raw (file) index of every runtime joint: glTF node index, BVH joint order.
+    #[getter]
+    fn raw_order<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        PyArray1::from_vec(
+            py,
+            self.inner.raw_order().iter().map(|&r| r as i64).collect(),
+        )
+    }
+
+    /// One past the last joint of the subtree of every joint.
+    #[getter]
+    fn subtree_end<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        let n = self.inner.num_joints();
+        PyArray1::from_vec(
+            py,
+            (0..n).map(|j| self.inner.subtree_end(j) as i64).collect(),
+        )
+    }
+
+    /// Rest pose as flat arrays: translations (3J), rotations (4J, xyzw), scales (3J).
+    #[allow(clippy::type_complexity)]
+    fn rest_pose<'py>(
+        &self,
+        py: Python<'py>,
+    ) -> (
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+        Bound<'py, PyArray1<f64>>,
+    ) {
+        let rest = self.inner.rest_pose();
+        (
+            PyArray1::from_vec(py, flat3(rest.iter().map(|p| p.translation))),
+            PyArray1::from_vec(py, flat4(rest.iter().map(|p| p.rotation))),
+            PyArray1::from_vec(py, flat3(rest.iter().map(|p| p.scale))),
+        )
+    }
+
+    /// The runtime index of the first joint with this name, or None.
+    fn find(&self, name: &str) -> Option<usize> {
+        self.inner.find(name)
+    }
+
+    /// The runtime index of raw joint `raw`, or None out of range.
+    fn joint_of_raw(&self, raw: usize) -> Option<usize> {
+        self.inner.from_raw_index(raw)
+    }
+
+    /// Model matrices and/or positions of F frames of local poses (rows `f * J + j`), each frame
+    /// under `roots[f]` (or `roots[0]`), row-major `(N, 16)` matrices; GIL released.
+    #[pyo3(signature = (translations, rotations, scales, roots, out_matrices=None, out_positions=None))]
+    #[allow(clippy::too_many_arguments)]
+    fn world(
+        &self,
+        py: Python<'_>,
+        translations: PyReadonlyArray2<'_, f64>,
+        rotations: PyReadonlyArray2<'_, f64>,
+        scales: PyReadonlyArray2<'_, f64>,
+        roots: PyReadonlyArray2<'_, f64>,
+        mut out_matrices: Option<PyReadwriteArray2<'_, f64>>,
+        mut out_positions: Option<PyReadwriteArray2<'_, f64>>,
+    ) -> PyResult<()> {
+        let t = rows::<3>(&translations, "translations")?;
+        let r = rows::<4>(&rotations, "rotations")?;
+        let s = rows::<3>(&scales, "scales")?;
+        let roots = rows::<16>(&roots, "root")?;
+        rows_of("rotations", r.len(), t.len())?;
+        rows_of("scales", s.len(), t.len())?;
+        let om = match out_matrices.as_mut() {
+            Some(a) => Some(rows_mut::<16>(a, "out_matrices")?),
+            None => None,
+        };
+        let op = match out_positions.as_mut() {
+            Some(a) => Some(rows_mut::<3>(a, "out_positions")?),
+            None => None,
+        };
+        let frames = fk_frames(
+            self.inner.num_joints(),
+            t.len(),
+            roots.len(),
+            om.as_ref().map(|o| o.len()),
+            op.as_ref().map(|o| o.len()),
+        )?;
+        let sk = &self.inner;
+        let j = sk.num_joints();
+        py.detach(|| {
+            let roots: Vec<Mat4> = roots.iter().map(mat_from_rows).collect();
+            by_blocks(frames, j, om, op, |range, (local, models)| {
+                let rows = range.start * j..range.end * j;
+                local.clear();
+                local.extend(
+                    t[rows.clone()]
+                        .iter()
+                        .zip(&r[rows.clone()])
+                        .zip(&s[rows])
+                        .map(|((t, r), s)| Transform {
+                            translation: Vec3::from_array(*t),
+                            rotation: Quat::from_array(*r),
+                            scale: Vec3::from_array(*s),
+                        }),
+                );
+                models.resize(local.len(), Mat4::IDENTITY);
+                local_to_model_batch(sk, local, roots_of(&roots, range), models)
+            })
+        })
+        .py()
+    }
+}
+
+/// A runtime clip for one skeleton.
+#[pyclass(module = "marey._marey", frozen)]
+pub struct ClipCore {
+    inner: Clip,
+}
+
+fn check_clip(clip: &Clip, skeleton: &Skeleton) -> PyResult<()> {
+    if clip.num_joints() == skeleton.num_joints() {
+        Ok(())
+    } else {
+        Err(PyValueError::new_err(format!(
+            "the clip {:?} was made for a skeleton of {} joints, this one has {}",
+            clip.name(),
+            clip.num_joints(),
+            skeleton.num_joints()
+        )))
+    }
+}
+
+/// A track as (interpolation, times, flat values).
+fn track_parts<'py, T: Copy>(
+    py: Python<'py>,
+    tr: &Track<T>,
+    flat: impl Fn(&[T]) -> Vec<f64>,
+) -> (
+    &'static str,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+) {
+    (
+        interpolation_name(tr.interpolation()),
+        PyArray1::from_vec(py, tr.times().to_vec()),
+        PyArray1::from_vec(py, flat(tr.values())),
+    )
+}
+
+/// The parts of one track of [`ClipCore::track`].
+type TrackParts<'py> = (
+    &'static str,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<f64>>,
+);
+
+#[pymethods]
+impl ClipCore {
+    /// The clip's name.
+    #[getter]
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    /// Last key time of all tracks, seconds.
+    #[getter]
+    fn duration(&self) -> f64 {
+        self.inner.duration()
+    }
+
+    /// First key time of all tracks, seconds.
+    #[getter]
+    fn start(&self) -> f64 {
+        self.inner.start()
+    }
+
+    /// Joints of the skeleton the clip was made for.
+    #[getter]
+    fn num_joints(&self) -> usize {
+        self.inner.num_joints()
+    }
+
+    /// Number of morph-weight tracks.
+    #[getter]
+    fn num_morph_tracks(&self) -> usize {
+        self.inner.morph_tracks().len()
+    }
+
+    /// The runtime joints with a track on `channel` ("translation", "rotation", "scale").
+    fn animated(&self, channel: &str) -> PyResult<Vec<usize>> {
+        let c = &self.inner;
+        let n = c.num_joints();
+        Ok(match channel {
+            "translation" => (0..n).filter(|&j| c.translation(j).is_some()).collect(),
+            "rotation" => (0..n).filter(|&j| c.rotation(j).is_some()).collect(),
+            "scale" => (0..n).filter(|&j| c.scale(j).is_some()).collect(),
+            _ => return Err(channel_err(channel)),
+        })
+    }
+
+    /// The track of runtime joint `joint` on `channel`: (interpolation, times (K,), values flat:
+    /// 3 or 4 per value, 3 values per key for CUBICSPLINE), or None.
+    fn track<'py>(
+        &self,
+        py: Python<'py>,
+        joint: usize,
+        channel: &str,
+    ) -> PyResult<Option<TrackParts<'py>>> {
+        let c = &self.inner;
+        let v3 = |v: &[Vec3]| flat3(v.iter().copied());
+        let v4 = |v: &[Quat]| flat4(v.iter().copied());
+        Ok(match channel {
+            "translation" => c.translation(joint).map(|t| track_parts(py, t, v3)),
+            "rotation" => c.rotation(joint).map(|t| track_parts(py, t, v4)),
+            "scale" => c.scale(joint).map(|t| track_parts(py, t, v3)),
+            _ => return Err(channel_err(channel)),
+        })
+    }
+
+    /// Local poses at `times` (F,) into rows `f * J + j` of the outputs; GIL released.
+    fn sample(
+        &self,
+        py: Python<'_>,
+        skeleton: &SkeletonCore,
+        times: PyReadonlyArray1<'_, f64>,
+        mut out_translations: PyReadwriteArray2<'_, f64>,
+        mut out_rotations: PyReadwriteArray2<'_, f64>,
+        mut out_scales: PyReadwriteArray2<'_, f64>,
+    ) -> PyResult<()> {
+        let sk = &skeleton.inner;
+        check_clip(&self.inner, sk)?;
+        let ts = slice(&times, "times")?;
+        let n = ts.len() * sk.num_joints();
+        let ot = rows_mut::<3>(&mut out_translations, "out_translations")?;
+        let or = rows_mut::<4>(&mut out_rotations, "out_rotations")?;
+        let os = rows_mut::<3>(&mut out_scales, "out_scales")?;
+        rows_of("out_translations", ot.len(), n)?;
+        rows_of("out_rotations", or.len(), n)?;
+        rows_of("out_scales", os.len(), n)?;
+        let clip = &self.inner;
+        let j = sk.num_joints().max(1);
+        py.detach(|| {
+            use rayon::prelude::*;
+            check_times(ts)?;
+            let per = (BLOCK / j).max(1);
+            ts.par_chunks(per)
+                .zip(ot.par_chunks_mut(per * j))
+                .zip(or.par_chunks_mut(per * j))
+                .zip(os.par_chunks_mut(per * j))
+                .try_for_each_init(Vec::new, |poses, (((ts, ot), or), os)| {
+                    poses.resize(ts.len() * sk.num_joints(), Transform::IDENTITY);
+                    sample_block(clip, ts, sk.rest_pose(), poses)?;
+                    write_pose(poses, ot, or, os);
+                    Ok(())
+                })
+        })
+        .py()
+    }
+
+    /// Model matrices and/or positions at `times` (F,): sampling then forward kinematics, each
+    /// frame under `roots[f]` (or `roots[0]`); GIL released.
+    #[pyo3(signature = (skeleton, times, roots, out_matrices=None, out_positions=None))]
+    fn world(
+        &self,
+        py: Python<'_>,
+        skeleton: &SkeletonCore,
+        times: PyReadonlyArray1<'_, f64>,
+        roots: PyReadonlyArray2<'_, f64>,
+        mut out_matrices: Option<PyReadwriteArray2<'_, f64>>,
+        mut out_positions: Option<PyReadwriteArray2<'_, f64>>,
+    ) -> PyResult<()> {
+        let sk = &skeleton.inner;
+        check_clip(&self.inner, sk)?;
+        let ts = slice(&times, "times")?;
+        let roots = rows::<16>(&roots, "root")?;
+        let n = ts.len() * sk.num_joints();
+        let om = match out_matrices.as_mut() {
+            Some(a) => Some(rows_mut::<16>(a, "out_matrices")?),
+            None => None,
+        };
+        let op = match out_positions.as_mut() {
+            Some(a) => Some(rows_mut::<3>(a, "out_positions")?),
+            None => None,
+        };
+        if n > 0 {
+            fk_frames(
+                sk.num_joints(),
+                n,
+                roots.len(),
+                om.as_ref().map(|o| o.len()),
+                op.as_ref().map(|o| o.len()),
+            )?;
+        }
+        let clip = &self.inner;
+        let j = sk.num_joints();
+        py.detach(|| {
+            check_times(ts)?;
+            let roots: Vec<Mat4> = roots.iter().map(mat_from_rows).collect();
+            by_blocks(ts.len(), j, om, op, |range, (poses, models)| {
+                poses.resize(range.len() * j, Transform::IDENTITY);
+                models.resize(range.len() * j, Mat4::IDENTITY);
+                sample_block(clip, &ts[range.clone()], sk.rest_pose(), poses)?;
+                local_to_model_batch(sk, poses, roots_of(&roots, range), models)
+            })
+        })
+        .py()
+    }
+}
+
+fn channel_err(channel: &str) -> PyErr {
+    PyValueError::new_err(format!(
+        "`channel` must be 'translation', 'rotation' or 'scale', got {channel:?}"
+    ))
+}
+
+/// A skin: joints (runtime indices) and inverse bind matrices.
+#[pyclass(module = "marey._marey", frozen)]
+pub struct SkinCore {
+    inner: Skin,
+}
+
+#[pymethods]
+impl SkinCore {
+    /// The skin's name.
+    #[getter]
+    fn name(&self) -> &str {
+        self.inner.name()
+    }
+
+    /// Runtime joint index of each skin joint.
+    #[getter]
+    fn joints<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
+        PyArray1::from_vec(py, self.inner.joints().iter().map(|&j| j as i64).collect())
+    }
+
+    /// Inverse bind matrices, flat row-major (16 K).
+    fn inverse_bind_matrices<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(
+            py,
+            flat16(self.inner.inverse_bind_matrices().iter().copied()),
+        )
+    }
+
+    /// Bind pose (inverses of the inverse bind matrices), flat row-major (16 K).
+    fn bind_pose<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<f64>> {
+        PyArray1::from_vec(py, flat16(self.inner.bind_pose().into_iter()))
+    }
+
+    /// Skinning matrices of F frames: `models` (F J, 16) row-major model matrices of all joints,
+    /// `out` (F K, 16); GIL released.
+    fn skinning_matrices(
+        &self,
+        py: Python<'_>,
+        models: PyReadonlyArray2<'_, f64>,
+        joints: usize,
+        mut out: PyReadwriteArray2<'_, f64>,
+    ) -> PyResult<()> {
+        let m = rows::<16>(&models, "world")?;
+        let o = rows_mut::<16>(&mut out, "out")?;
+        let k = self.inner.joints().len();
+        if joints == 0 || !m.len().is_multiple_of(joints) {
+            return Err(PyValueError::new_err(format!(
+                "Expected `world` to hold frames x {joints} matrices, got {}.",
+                m.len()
+            )));
+        }
+        let frames = m.len() / joints;
+        rows_of("out", o.len(), frames * k)?;
+        let skin = &self.inner;
+        py.detach(|| {
+            let mut models = vec![Mat4::IDENTITY; joints];
+            let mut sk = vec![Mat4::IDENTITY; k];
+            for (mf, of) in m.chunks(joints).zip(o.chunks_mut(k.max(1))) {
+                for (d, s) in models.iter_mut().zip(mf) {
+                    *d = mat_from_rows(s);
+                }
+                skin.skinning_matrices(&models, &mut sk)?;
+                for (d, s) in of.iter_mut().zip(&sk) {
+                    *d = mat_to_rows(s);
+                }
+            }
+            Ok(())
+        })
+        .py()
+    }
+}
+
+/// What `load` returns: skeleton, clips, skins, warnings, source ("gltf"/"bvh"), BVH frame
+/// time, mesh names.
+type Loaded = (
+    SkeletonCore,
+    Vec<ClipCore>,
+    Vec<SkinCore>,
+    Vec<String>,
+    &'static str,
+    Option<f64>,
+    Vec<String>,
+);
+
+/// Reads a .bvh, .gltf or .glb file; `position_mode` ("replace" or "add") says how BVH
+/// position channels combine with OFFSETs. GIL released while reading.
+#[pyfunction]
+#[pyo3(signature = (path, position_mode = "replace"))]
+fn load_file(py: Python<'_>, path: std::path::PathBuf, position_mode: &str) -> PyResult<Loaded> {
+    let mode = match position_mode {
+        "replace" => PositionMode::Replace,
+        "add" => PositionMode::Add,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "`position_mode` must be 'replace' or 'add', got {position_mode:?}"
+            )))
+        }
+    };
+    let is_bvh = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .is_some_and(|e| e.eq_ignore_ascii_case("bvh"));
+    let scene = py
+        .detach(|| {
+            if is_bvh {
+                marey_io::load_bvh(&path, mode)
+            } else {
+                marey_io::load(&path)
+            }
+        })
+        .map_err(io_err)?;
+    let Scene {
+        skeleton,
+        clips,
+        skins,
+        meshes,
+        warnings,
+        source,
+        ..
+    } = scene;
+    let (kind, frame_time) = match source {
+        Source::Gltf => ("gltf", None),
+        Source::Bvh { frame_time } => ("bvh", Some(frame_time)),
+    };
+    Ok((
+        SkeletonCore { inner: skeleton },
+        clips.into_iter().map(|inner| ClipCore { inner }).collect(),
+        skins.into_iter().map(|inner| SkinCore { inner }).collect(),
+        warnings,
+        kind,
+        frame_time,
+        meshes.into_iter().map(|m| m.name).collect(),
+    ))
+}
+
+/// Writes a skeleton with clips and skins to `path` (.bvh, .gltf or .glb by extension) with
+/// marey-io's `save`; returns its warnings. `clip` picks the clip written to BVH; `frame_time`
+/// resamples; `source_frame_time` is the BVH frame time of the source (the default sampling
+/// rate for BVH output); `rotation_order` and `positions` ("animated", "roots", "all") lay out
+/// BVH channels; `embed` puts a .gltf's binary data in a data URI. GIL released while writing.
+#[pyfunction]
+#[pyo3(signature = (path, skeleton, clips, skins, clip = 0, frame_time = None,
+    source_frame_time = None, rotation_order = None, positions = "animated", embed = false))]
+#[allow(clippy::too_many_arguments)]
+fn save_file(
+    py: Python<'_>,
+    path: std::path::PathBuf,
+    skeleton: &SkeletonCore,
+    clips: Vec<PyRef<'_, ClipCore>>,
+    skins: Vec<PyRef<'_, SkinCore>>,
+    clip: usize,
+    frame_time: Option<f64>,
+    source_frame_time: Option<f64>,
+    rotation_order: Option<String>,
+    positions: &str,
+    embed: bool,
+) -> PyResult<Vec<String>> {
+    let positions = match positions {
+        "animated" => PositionChannels::Animated,
+        "roots" => PositionChannels::Roots,
+        "all" => PositionChannels::All,
+        _ => {
+            return Err(PyValueError::new_err(format!(
+                "`positions` must be 'animated', 'roots' or 'all', got {positions:?}"
+            )))
+        }
+    };
+    let sk = &skeleton.inner;
+    for c in &clips {
+        check_clip(&c.inner, sk)?;
+    }
+    for s in &skins {
+        if let Some(&j) = s.inner.joints().iter().find(|&&j| j >= sk.num_joints()) {
+            return Err(PyValueError::new_err(format!(
+                "the skin {:?} uses joint {j}, the skeleton has {} joints",
+                s.inner.name(),
+                sk.num_joints()
+            )));
+        }
+    }
+    let roots = (0..sk.num_joints())
+        .filter(|&j| sk.parent(j).is_none())
+        .map(|j| sk.raw_index(j))
+        .collect();
+    let scene = Scene {
+        skeleton: sk.clone(),
+        clips: clips.iter().map(|c| c.inner.clone()).collect(),
+        skins: skins.iter().map(|s| s.inner.clone()).collect(),
+        meshes: Vec::new(),
+        mesh_instances: Vec::new(),
+        scenes: vec![SceneRoots {
+            name: String::new(),
+            nodes: roots,
+        }],
+        default_scene: 0,
+        warnings: Vec::new(),
+        source: match source_frame_time {
+            Some(frame_time) => Source::Bvh { frame_time },
+            None => Source::Gltf,
+        },
+    };
+    let options = SaveOptions {
+        clip,
+        frame_time,
+        bvh_layout: BvhLayout {
+            rotation_order,
+            positions,
+        },
+        gltf: GltfWriteOptions { embed },
+    };
+    py.detach(|| marey_io::save(&path, &scene, &options))
+        .map_err(io_err)
+}
+
+/// Adds the classes and functions of this file to the module.
+pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
+    m.add_class::<SkeletonCore>()?;
+    m.add_class::<ClipCore>()?;
+    m.add_class::<SkinCore>()?;
+    m.add_function(wrap_pyfunction!(load_file, m)?)?;
+    m.add_function(wrap_pyfunction!(save_file, m)?)?;
+    Ok(())
+}
