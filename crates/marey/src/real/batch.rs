@@ -19,7 +19,7 @@
 
 use super::axis_angle::{quat_from_mrp, quat_from_rotvec_sc, quat_to_mrp, quat_to_rotvec_with};
 use super::euler::{euler_from_quat_with, euler_near_edge, euler_quat_from_half_sc, EulerSequence};
-use super::fastmath::{atan2 as fatan2, sin_cos_fast, SIN_COS_FAST_LIMIT};
+use super::fastmath::{atan2 as fatan2, atan2_finite, sin_cos_fast, SIN_COS_FAST_LIMIT};
 use super::matrix::{
     det_rows, is_orthogonal_rows, nearest_rotation_rows, quat_from_rows_assume_valid, quat_to_rows,
 };
@@ -121,16 +121,20 @@ fn drive2<A: Send, B: Send>(
 }
 
 /// Lanes per structure-of-arrays block in [`soa`].
-const LANES: usize = 64;
+const LANES: usize = 32;
 
 /// A branch-free map from `A` reals to `B` reals, evaluated lane by lane by [`soa`].
 trait Lanes<const A: usize, const B: usize> {
+    /// How many of the last outputs (at most 2) are *block flags*: 1.0 or 0.0 per item, reduced
+    /// by [`soa_flagged`] to "any item set it" inside the vectorised loop instead of being handed
+    /// to the sink (which then sees stale values in those columns).
+    const FLAGS: usize = 0;
     /// One item. Implementations are `#[inline(always)]` so they are compiled into each of
     /// [`soa`]'s target-specific loops.
     fn eval(&self, x: [Real; A]) -> [Real; B];
 }
 
-/// The loops of [`soa`], compiled once per target feature set by the callers below.
+/// The loops of [`soa_flagged`], compiled once per target feature set by the callers below.
 #[inline(always)]
 #[allow(clippy::needless_range_loop)]
 fn soa_loops<const A: usize, const B: usize, K: Lanes<A, B>>(
@@ -138,11 +142,14 @@ fn soa_loops<const A: usize, const B: usize, K: Lanes<A, B>>(
     load: &impl Fn(usize) -> [Real; A],
     k: &K,
     sink: &mut impl FnMut(usize, [Real; B]),
-) {
-    // Stale lanes past `n` in the last block hold finite values from the previous block (or 0),
-    // so computing them is harmless; their results are not stored.
+) -> [bool; 2] {
+    // Stale lanes past `n` in the last block hold values from an earlier block of this call
+    // (valid items, already counted) or 0, so computing them is harmless; their results are not
+    // stored. Their block flags are OR-ed in too: callers treat a flag as "look again".
     let mut src = [[0.0 as Real; LANES]; A];
     let mut dst = [[0.0 as Real; LANES]; B];
+    let mut any = [false; 2];
+    let plain = B - K::FLAGS;
     let mut start = 0;
     while start < n {
         let len = LANES.min(n - start);
@@ -152,31 +159,43 @@ fn soa_loops<const A: usize, const B: usize, K: Lanes<A, B>>(
                 src[c][i] = r[c];
             }
         }
+        let mut f0 = false;
+        let mut f1 = false;
         for i in 0..LANES {
             let r = k.eval(core::array::from_fn(|c| src[c][i]));
-            for c in 0..B {
+            for c in 0..plain {
                 dst[c][i] = r[c];
             }
+            if K::FLAGS >= 1 {
+                f0 |= r[plain] != 0.0;
+            }
+            if K::FLAGS >= 2 {
+                f1 |= r[plain + 1] != 0.0;
+            }
         }
+        any[0] |= f0;
+        any[1] |= f1;
         for i in 0..len {
             sink(start + i, core::array::from_fn(|c| dst[c][i]));
         }
         start += len;
     }
+    any
 }
 
 /// Structure-of-arrays driver: items `0..n` are loaded with `load` into `A` lane arrays of
 /// [`LANES`], mapped by `k` lane by lane (a loop over plain arrays with no control flow, which
 /// LLVM vectorises), and handed to `sink` in order. On x86-64 CPUs with AVX2 (checked at run
 /// time, cached) the loops run in an AVX2 build of the same code, 4 lanes of f64 per
-/// instruction; elsewhere in the baseline build.
+/// instruction; elsewhere in the baseline build. Returns the block flags of `k` (see
+/// [`Lanes::FLAGS`]), `false` past its count.
 #[inline(always)]
-fn soa<const A: usize, const B: usize, K: Lanes<A, B>>(
+fn soa_flagged<const A: usize, const B: usize, K: Lanes<A, B>>(
     n: usize,
     load: impl Fn(usize) -> [Real; A],
     k: &K,
     mut sink: impl FnMut(usize, [Real; B]),
-) {
+) -> [bool; 2] {
     #[cfg(target_arch = "x86_64")]
     {
         #[target_feature(enable = "avx2")]
@@ -185,16 +204,26 @@ fn soa<const A: usize, const B: usize, K: Lanes<A, B>>(
             load: &impl Fn(usize) -> [Real; A],
             k: &K,
             sink: &mut impl FnMut(usize, [Real; B]),
-        ) {
+        ) -> [bool; 2] {
             soa_loops(n, load, k, sink)
         }
         if std::arch::is_x86_feature_detected!("avx2") {
             // SAFETY: the CPU supports AVX2, checked just above.
-            unsafe { avx2(n, &load, k, &mut sink) };
-            return;
+            return unsafe { avx2(n, &load, k, &mut sink) };
         }
     }
     soa_loops(n, &load, k, &mut sink)
+}
+
+/// [`soa_flagged`] for kernels without block flags.
+#[inline(always)]
+fn soa<const A: usize, const B: usize, K: Lanes<A, B>>(
+    n: usize,
+    load: impl Fn(usize) -> [Real; A],
+    k: &K,
+    sink: impl FnMut(usize, [Real; B]),
+) {
+    soa_flagged(n, load, k, sink);
 }
 
 /// The lane kernels of the batch functions (see [`Lanes`]).
@@ -232,6 +261,38 @@ impl<const I: usize, const J: usize, const K: usize, const INTR: bool> Lanes<4, 
     }
 }
 
+/// Largest quaternion component for which [`ToEulerFast`] is exact: every intermediate (squared
+/// norms, their product) stays finite, so [`atan2_finite`] applies. Also rejects NaN and ∞.
+/// (Squared norms reach `8 L²` and their product `64 L⁴`: far below the largest float.)
+const EULER_FAST_LIMIT: Real = if Real::EPSILON < 1e-10 { 1e30 } else { 1e7 };
+
+/// [`ToEuler`] for rows whose components are all within [`EULER_FAST_LIMIT`] (the same angles
+/// bit for bit, with [`atan2_finite`]): angles, gimbal flag, then two block flags: near an edge,
+/// and out of range (the block's results are then not used).
+struct ToEulerFast<const I: usize, const J: usize, const K: usize, const INTR: bool>;
+impl<const I: usize, const J: usize, const K: usize, const INTR: bool> Lanes<4, 6>
+    for ToEulerFast<I, J, K, INTR>
+{
+    const FLAGS: usize = 2;
+    #[inline(always)]
+    fn eval(&self, q: [Real; 4]) -> [Real; 6] {
+        let inside = (q[0].abs() <= EULER_FAST_LIMIT)
+            & (q[1].abs() <= EULER_FAST_LIMIT)
+            & (q[2].abs() <= EULER_FAST_LIMIT)
+            & (q[3].abs() <= EULER_FAST_LIMIT);
+        let (e, lock) = euler_from_quat_with([I, J, K], INTR, q, atan2_finite, false);
+        let near = euler_near_edge(I == K, e);
+        [
+            e[0],
+            e[1],
+            e[2],
+            if lock { 1.0 } else { 0.0 },
+            if near { 1.0 } else { 0.0 },
+            if inside { 0.0 } else { 1.0 },
+        ]
+    }
+}
+
 struct Shepperd;
 impl Lanes<9, 4> for Shepperd {
     #[inline(always)]
@@ -240,14 +301,17 @@ impl Lanes<9, 4> for Shepperd {
     }
 }
 
-/// Shepperd's quaternion and whether scipy would take it as is (1.0) or orthogonalise (0.0).
+/// Shepperd's quaternion, then a block flag: 1.0 where scipy would not take it as is
+/// (orthogonalise, or reject) or an entry is not finite (so no separate finiteness pass).
 struct ShepperdChecked;
 impl Lanes<9, 5> for ShepperdChecked {
+    const FLAGS: usize = 1;
     #[inline(always)]
     fn eval(&self, m: [Real; 9]) -> [Real; 5] {
         let q = quat_from_rows_assume_valid(&m);
-        let ok = (det_rows(&m) > 0.0) & is_orthogonal_rows(&m);
-        [q[0], q[1], q[2], q[3], if ok { 1.0 } else { 0.0 }]
+        let finite = m.iter().fold(true, |ok, v| ok & (v.abs() <= Real::MAX));
+        let ok = finite & (det_rows(&m) > 0.0) & is_orthogonal_rows(&m);
+        [q[0], q[1], q[2], q[3], if ok { 0.0 } else { 1.0 }]
     }
 }
 
@@ -479,13 +543,64 @@ pub fn quats_from_euler(
     dispatch_seq!(seq, from_euler_seq, angles, out)
 }
 
-#[inline(always)]
-fn to_euler_block<const I: usize, const J: usize, const K: usize, const INTR: bool>(
+/// Recomputes, with scipy's exact expressions, the rows of a block whose fast-path angles are
+/// within rounding of ±π or of a gimbal-lock threshold (rare: a second pass over those rows only).
+#[inline(never)]
+fn fix_euler_edges<const I: usize, const J: usize, const K: usize, const INTR: bool>(
     q: &[[Real; 4]],
     out: &mut [[Real; 3]],
     mut gimbal: Option<&mut [bool]>,
 ) {
     let proper = I == K;
+    for (i, q) in q.iter().enumerate() {
+        if euler_near_edge(proper, out[i]) {
+            let (e, lock) = euler_from_quat_with([I, J, K], INTR, *q, Real::atan2, true);
+            out[i] = e;
+            if let Some(g) = gimbal.as_deref_mut() {
+                g[i] = lock;
+            }
+        }
+    }
+}
+
+/// The fast path of a block: every component within [`EULER_FAST_LIMIT`] (tested inside the
+/// kernel, so no separate finiteness pass). Returns `false`, with `out` and `gimbal`
+/// unspecified, if some row is out of range; the caller then takes [`to_euler_block`].
+#[inline(always)]
+fn to_euler_fast_block<const I: usize, const J: usize, const K: usize, const INTR: bool>(
+    q: &[[Real; 4]],
+    out: &mut [[Real; 3]],
+    mut gimbal: Option<&mut [bool]>,
+) -> bool {
+    let k = &ToEulerFast::<I, J, K, INTR>;
+    let [edge, outside] = match gimbal.as_deref_mut() {
+        Some(g) => soa_flagged(
+            q.len(),
+            |i| q[i],
+            k,
+            |i, r| {
+                out[i] = [r[0], r[1], r[2]];
+                g[i] = r[3] != 0.0;
+            },
+        ),
+        None => soa_flagged(q.len(), |i| q[i], k, |i, r| out[i] = [r[0], r[1], r[2]]),
+    };
+    if outside {
+        return false;
+    }
+    if edge {
+        fix_euler_edges::<I, J, K, INTR>(q, out, gimbal);
+    }
+    true
+}
+
+/// The general path of a block of finite rows (any magnitude).
+#[inline(never)]
+fn to_euler_block<const I: usize, const J: usize, const K: usize, const INTR: bool>(
+    q: &[[Real; 4]],
+    out: &mut [[Real; 3]],
+    mut gimbal: Option<&mut [bool]>,
+) {
     let mut edge = false;
     soa(
         q.len(),
@@ -500,16 +615,7 @@ fn to_euler_block<const I: usize, const J: usize, const K: usize, const INTR: bo
         },
     );
     if edge {
-        // Rare: recompute the rows near ±π or a gimbal threshold with scipy's exact expressions.
-        for (i, q) in q.iter().enumerate() {
-            if euler_near_edge(proper, out[i]) {
-                let (e, lock) = euler_from_quat_with([I, J, K], INTR, *q, Real::atan2, true);
-                out[i] = e;
-                if let Some(g) = gimbal.as_deref_mut() {
-                    g[i] = lock;
-                }
-            }
-        }
+        fix_euler_edges::<I, J, K, INTR>(q, out, gimbal);
     }
 }
 
@@ -524,6 +630,9 @@ fn to_euler_seq<const I: usize, const J: usize, const K: usize, const INTR: bool
             check_len("gimbal", g.len(), q.len(), false)?;
             drive2(out, g, |start, blk, gblk| {
                 let inp = &q[start..start + blk.len()];
+                if to_euler_fast_block::<I, J, K, INTR>(inp, blk, Some(&mut *gblk)) {
+                    return None;
+                }
                 if !all_finite(inp) {
                     return first_non_finite(inp).map(|i| start + i);
                 }
@@ -533,6 +642,9 @@ fn to_euler_seq<const I: usize, const J: usize, const K: usize, const INTR: bool
         }
         None => drive(out, |start, blk| {
             let inp = &q[start..start + blk.len()];
+            if to_euler_fast_block::<I, J, K, INTR>(inp, blk, None) {
+                return None;
+            }
             if !all_finite(inp) {
                 return first_non_finite(inp).map(|i| start + i);
             }
@@ -582,22 +694,18 @@ pub fn quats_from_matrices(
     check_len("out", out.len(), m.len(), false)?;
     let bad = drive(out, |start, blk| {
         let inp = &m[start..start + blk.len()];
-        if !all_finite(inp) {
-            return first_non_finite(inp).map(|i| start + i);
-        }
-        // Branch-free fast pass for all, then the rare slow rows.
-        let mut all_ok = true;
-        soa(
+        // Branch-free fast pass for all (it also tests finiteness), then the rare slow rows.
+        let [any_bad, _] = soa_flagged(
             inp.len(),
             |i| inp[i],
             &ShepperdChecked,
-            |i, r| {
-                blk[i] = [r[0], r[1], r[2], r[3]];
-                all_ok &= r[4] != 0.0;
-            },
+            |i, r| blk[i] = [r[0], r[1], r[2], r[3]],
         );
-        if all_ok {
+        if !any_bad {
             return None;
+        }
+        if !all_finite(inp) {
+            return first_non_finite(inp).map(|i| start + i);
         }
         for (i, (o, r)) in blk.iter_mut().zip(inp).enumerate() {
             if !((det_rows(r) > 0.0) & is_orthogonal_rows(r)) {
@@ -1145,5 +1253,62 @@ mod tests {
         make_hemisphere_continuous(&mut q);
         assert_eq!(q[1], [0.0, 0.0, 0.1, 0.99]);
         assert_eq!(q[2], [0.0, 0.0, 0.2, 0.98]);
+    }
+    #[test]
+    fn euler_fast_and_general_paths_agree() {
+        // A block with one huge (non-unit) quaternion takes the general path for that block
+        // only; its other rows must be exactly what the fast path gives.
+        let q = quats(700, 7);
+        let mut q2 = q.clone();
+        let big: Real = if Real::EPSILON < 1e-10 { 1e35 } else { 1e8 };
+        q2[300] = [big, 2.0 * big, -3.0 * big, 4.0 * big];
+        for seq in EulerSequence::all() {
+            let (mut e, mut e2) = (vec![[0.0; 3]; q.len()], vec![[0.0; 3]; q.len()]);
+            let (mut g, mut g2) = (vec![false; q.len()], vec![false; q.len()]);
+            quats_to_euler(seq, &q, &mut e, Some(&mut g)).unwrap();
+            quats_to_euler(seq, &q2, &mut e2, Some(&mut g2)).unwrap();
+            for i in 0..q.len() {
+                if i == 300 {
+                    let (es, gs) = quat_to_euler(seq, q2[i]);
+                    assert!(close(&e2[i], &es, tol()), "{seq}");
+                    assert_eq!(g2[i], gs);
+                } else {
+                    assert_eq!(e[i], e2[i], "{seq} {i}");
+                    assert_eq!(g[i], g2[i]);
+                }
+            }
+        }
+    }
+
+    #[test]
+    fn from_matrices_flags_non_finite_and_bad_rows_in_any_block() {
+        let q = quats(600, 9);
+        let mut m = vec![[0.0; 9]; q.len()];
+        quats_to_matrices(&q, &mut m).unwrap();
+        let mut out = vec![[0.0; 4]; q.len()];
+        quats_from_matrices(&m, &mut out, false).unwrap();
+        let mut m2 = m.clone();
+        for v in &mut m2[517] {
+            *v *= 2.0;
+        }
+        let mut out2 = vec![[0.0; 4]; q.len()];
+        quats_from_matrices(&m2, &mut out2, false).unwrap();
+        for i in 0..q.len() {
+            let d: Real = out2[i].iter().zip(&out[i]).map(|(a, b)| a * b).sum();
+            assert!((d.abs() - 1.0).abs() < tol(), "{i}");
+            if i != 517 {
+                assert_eq!(out[i], out2[i]);
+            }
+        }
+        m2[555][4] = Real::INFINITY;
+        let err = quats_from_matrices(&m2, &mut out2, false).unwrap_err();
+        assert!(
+            matches!(err, Error::NonFinite { index: 555, .. }),
+            "{err:?}"
+        );
+        m2[555][4] = 0.5;
+        m2[20][0] = Real::NAN;
+        let err = quats_from_matrices(&m2, &mut out2, false).unwrap_err();
+        assert!(matches!(err, Error::NonFinite { index: 20, .. }), "{err:?}");
     }
 }

@@ -130,27 +130,44 @@ pub fn sin_cos(x: Real) -> (Real, Real) {
 #[inline(always)]
 #[must_use]
 pub fn atan2(y: Real, x: Real) -> Real {
+    // An infinite argument becomes ±1 and a finite one beside it ±0: the angle of (±1, ±1) for
+    // two infinities, of (0, ±1) for one. Finite arguments pass unchanged.
+    let x_inf = x.abs() == Real::INFINITY;
+    let y_inf = y.abs() == Real::INFINITY;
+    let infinite = x_inf || y_inf;
+    let x2 = if infinite {
+        Real::copysign(if x_inf { 1.0 } else { 0.0 }, x)
+    } else {
+        x
+    };
+    let y2 = if infinite {
+        Real::copysign(if y_inf { 1.0 } else { 0.0 }, y)
+    } else {
+        y
+    };
+    let a = atan2_finite(y2, x2);
+    if x.is_nan() || y.is_nan() {
+        x + y
+    } else {
+        a
+    }
+}
+
+/// [`atan2`] for finite `y` and `x`: the same bits there, without the selects that handle
+/// infinities and NaN (for kernels whose inputs are checked finite beforehand).
+#[inline(always)]
+#[must_use]
+pub fn atan2_finite(y: Real, x: Real) -> Real {
     let ax = x.abs();
     let ay = y.abs();
-    let mut mn = if ax < ay { ax } else { ay };
-    let mut mx = if ax < ay { ay } else { ax };
-    // Two infinities: the angle of (±1, ±1); one infinity: of (0, ±1).
-    let infinite = mx == Real::INFINITY;
-    mn = if infinite {
-        if mn == Real::INFINITY {
-            1.0
-        } else {
-            0.0
-        }
-    } else {
-        mn
-    };
-    mx = if infinite { 1.0 } else { mx };
+    let mn = if ax < ay { ax } else { ay };
+    let mx = if ax < ay { ay } else { ax };
     // atan(mn/mx) = π/4 + atan((mn - mx) / (mn + mx)) brings the argument under tan(π/8).
     let big = mn > TAN_PI_8 * mx;
     let num = if big { mn - mx } else { mn };
     let den = if big { mn + mx } else { mx };
-    let den = if den == 0.0 { 1.0 } else { den };
+    // den == 0 only when num == 0 too: raising it to the least positive number keeps t = 0.
+    let den = den.max(Real::from_bits(1));
     let t = num / den;
     let mut a = t * horner(&ATAN_POLY, t * t);
     a = if big { a + consts::FRAC_PI_4 } else { a };
@@ -160,12 +177,7 @@ pub fn atan2(y: Real, x: Real) -> Real {
     } else {
         a
     };
-    let a = a.copysign(y);
-    if x.is_nan() || y.is_nan() {
-        x + y
-    } else {
-        a
-    }
+    a.copysign(y)
 }
 
 #[cfg(test)]
@@ -242,6 +254,21 @@ mod tests {
             worst = worst.max(ulps(atan2(y, x), y.atan2(x)));
         }
         assert!(worst <= 2.0, "worst error {worst} ulp");
+    }
+
+    #[test]
+    fn atan2_finite_equals_atan2_on_finite_input() {
+        let mut ys = samples(1e6);
+        for x in samples(1e6).chain([0.0, -0.0, 1e-300_f64 as Real, Real::MIN_POSITIVE]) {
+            let y = ys.next().unwrap_or(0.5);
+            for (a, b) in [(y, x), (x, y), (0.0, x), (-0.0, x)] {
+                assert_eq!(
+                    atan2_finite(a, b).to_bits(),
+                    atan2(a, b).to_bits(),
+                    "({a}, {b})"
+                );
+            }
+        }
     }
 
     #[test]
