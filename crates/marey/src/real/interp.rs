@@ -272,7 +272,7 @@ pub fn matrix_blend(q0: Quat, q1: Quat, a: Real) -> Result<Quat> {
 
 /// World-frame angular velocity of [`matrix_blend`], rad per unit of `a`, exactly: with
 /// `M = R S` (polar decomposition, `S` symmetric positive definite) and `M' = R(q1) - R(q0)`, the
-/// body rate `w` solves `(tr(S) I - S) w = vee(Rᵀ M' - M'ᵀ R)` (the skew part of `Rᵀ M' = [w]× S
+/// body rate `w` solves `(tr(S) I - S) w = vee(Rᵀ M' - M'ᵀ R)` (the skew part of `Rᵀ M' = \[w\]× S
 /// + S'`); the world rate is `R w`.
 ///
 /// # Errors
