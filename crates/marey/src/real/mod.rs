@@ -15,6 +15,7 @@ pub mod axis_angle;
 pub mod batch;
 pub mod complex;
 pub mod curve;
+pub mod deform;
 pub mod euler;
 pub mod fastmath;
 pub mod interp;
