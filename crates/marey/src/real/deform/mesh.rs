@@ -238,6 +238,14 @@ impl SkinnedMesh {
             Method::Linear => {
                 super::lbs::skin_linear(self, palette, morph_weights, positions, normals, tangents)
             }
+            Method::DualQuat => super::dqs::skin_dual_quat(
+                self,
+                palette,
+                morph_weights,
+                positions,
+                normals,
+                tangents,
+            ),
         }
     }
 

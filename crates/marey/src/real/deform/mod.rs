@@ -23,6 +23,7 @@
 //! | [`Method`] | positions | normals | tangents |
 //! |---|---|---|---|
 //! | `Linear` | `M v`, `M = Σ wᵢ Mᵢ` | adjugate of `M`'s 3 x 3 part, normalised | `M`'s 3 x 3 part, normalised, `w` kept |
+//! | `DualQuat` | `q (S v)`: `q` the blended rigid parts, `S` the blended stretch | `q (cof(S) n)` | `q (S t)` |
 //!
 //! ```
 //! use marey::f64::deform::*;
@@ -45,13 +46,17 @@
 //! ```
 
 pub mod batch;
+pub mod dqs;
+pub mod dual_quat;
 pub mod influences;
 mod kernel;
 mod lbs;
 pub mod mesh;
 pub mod palette;
+mod polar;
 
 pub use batch::skin_frames;
+pub use dual_quat::DualQuat;
 pub use influences::{InfluenceReport, Influences, WEIGHT_TOLERANCE};
 pub use mesh::{MorphTarget, RawMesh, SkinnedMesh};
 pub use palette::{Method, Palette};

@@ -1,6 +1,8 @@
 //! [`Palette`]: one frame's skinning matrices, converted once for the chosen [`Method`].
 
 use super::super::prelude::*;
+use super::polar::{is_identity, split};
+use super::DualQuat;
 
 /// How skinning blends the joints' transforms.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash)]
@@ -9,6 +11,9 @@ pub enum Method {
     /// Linear blend skinning: `v' = (Σ wᵢ Mᵢ) v`. Fast, exact for rigid parts; collapses volume
     /// under twists (the "candy wrapper") and large bends.
     Linear,
+    /// Dual quaternion skinning (Kavan et al. 2007/2008), scale and shear by the two-phase
+    /// method (see [`dqs`](super::dqs)): no candy-wrapper collapse, some bulging at bent joints.
+    DualQuat,
 }
 
 /// One frame's skinning palette for a [`Method`]: built once per frame from the skinning matrices
@@ -18,15 +23,29 @@ pub enum Method {
 pub struct Palette {
     pub(super) method: Method,
     pub(super) matrices: Vec<Mat4>,
+    /// The rigid parts `[Rᵢ | tᵢ]` (all methods but `Linear`).
+    pub(super) dqs: Vec<DualQuat>,
+    /// The stretches `Sᵢ = Rᵢᵀ Aᵢ`, columns with `w = 0` (all methods but `Linear`).
+    pub(super) stretch: Vec<[Vec4; 3]>,
+    /// Whether some `Sᵢ` is not the identity.
+    pub(super) has_stretch: bool,
 }
 
 impl Palette {
     /// A palette of `num_joints` identities.
     #[must_use]
     pub fn new(method: Method, num_joints: usize) -> Palette {
+        let split = if method == Method::Linear {
+            0
+        } else {
+            num_joints
+        };
         Palette {
             method,
             matrices: vec![Mat4::IDENTITY; num_joints],
+            dqs: vec![DualQuat::IDENTITY; split],
+            stretch: vec![[Vec4::X, Vec4::Y, Vec4::Z]; split],
+            has_stretch: false,
         }
     }
 
@@ -55,6 +74,34 @@ impl Palette {
     /// [`update`](Self::update) after its checks.
     pub(super) fn convert(&mut self, matrices: &[Mat4]) {
         self.matrices.copy_from_slice(matrices);
+        if self.method == Method::Linear {
+            return;
+        }
+        self.has_stretch = false;
+        for ((m, dq), st) in matrices.iter().zip(&mut self.dqs).zip(&mut self.stretch) {
+            let (r, s) = split(Mat3::from_mat4(*m));
+            *dq = DualQuat::from_rotation_translation(r, m.w_axis.truncate());
+            *st = [
+                s.x_axis.extend(0.0),
+                s.y_axis.extend(0.0),
+                s.z_axis.extend(0.0),
+            ];
+            self.has_stretch |= !is_identity(&s);
+        }
+    }
+
+    /// The rigid part of each joint's skinning matrix (empty for [`Method::Linear`]).
+    #[must_use]
+    pub fn rigid_parts(&self) -> &[DualQuat] {
+        &self.dqs
+    }
+
+    /// Whether some skinning matrix has scale or shear (its stretch is not the identity), so
+    /// that dual quaternion and centre-of-rotation skinning run their first phase (always false
+    /// for [`Method::Linear`]).
+    #[must_use]
+    pub fn has_stretch(&self) -> bool {
+        self.has_stretch
     }
 
     /// The method the palette was built for.
