@@ -34,7 +34,10 @@ pub struct RawMesh {
     pub influences_per_vertex: usize,
     /// Joint indices into the skin's joints (the palette), `N` per vertex.
     pub joints: Vec<u32>,
-    /// Weights, `N` per vertex; normalised by [`SkinnedMesh::from_raw`].
+    /// Weights, `N` per vertex; normalised by [`SkinnedMesh::from_raw`]. A mesh with no
+    /// influences at all (`N = 0`, `joints` and `weights` empty) is bound to palette joint 0,
+    /// e.g. a morphed but unskinned mesh, deformed by [`SkinnedMesh::morph`] or with a palette
+    /// of the node's matrix.
     pub weights: Vec<Real>,
     /// Morph targets, applied before skinning.
     pub morph_targets: Vec<MorphTarget>,
@@ -114,19 +117,27 @@ impl SkinnedMesh {
                 }
             }
         }
-        let width = raw.influences_per_vertex;
-        if width == 0 || raw.weights.len() != n * width {
+        let unskinned =
+            raw.influences_per_vertex == 0 && raw.joints.is_empty() && raw.weights.is_empty();
+        let (zeros, ones);
+        let (width, joints, weights) = if unskinned {
+            // Every vertex on palette joint 0.
+            (zeros, ones) = (vec![0; n], vec![1.0; n]);
+            (1, &zeros[..], &ones[..])
+        } else {
+            (raw.influences_per_vertex, &raw.joints[..], &raw.weights[..])
+        };
+        if width == 0 || weights.len() != n * width {
             return Err(Error::Length {
                 what: "weights",
                 expected: format!(
                     "{} ({n} vertices x influences_per_vertex {width})",
                     n * width
                 ),
-                found: raw.weights.len(),
+                found: weights.len(),
             });
         }
-        let (influences, report) =
-            Influences::from_fixed(width, &raw.joints, &raw.weights, num_joints)?;
+        let (influences, report) = Influences::from_fixed(width, joints, weights, num_joints)?;
         let triangles = raw
             .indices
             .chunks_exact(3)

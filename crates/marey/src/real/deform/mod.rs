@@ -52,6 +52,7 @@ pub mod influences;
 mod kernel;
 mod lbs;
 pub mod mesh;
+pub mod morph;
 pub mod palette;
 mod polar;
 
