@@ -138,7 +138,7 @@ macro_rules! compare {
             use marey::$m::deform::*;
             use marey::$m::{Mat4, Real, Vec3, Vec4};
             for (seed, width) in [(1, 4), (2, 1), (3, 2), (4, 7), (5, 4), (6, 12)] {
-                let c = case(seed, width, 300, 9);
+                let c = case(seed, width, 302, 9);
                 let v3 = |a: &[f64; 3]| Vec3::new(a[0] as Real, a[1] as Real, a[2] as Real);
                 let raw = RawMesh {
                     positions: c.positions.iter().map(v3).collect(),
@@ -189,13 +189,22 @@ macro_rules! compare {
                     }
                     assert_eq!(t[v].w, -1.0);
                 }
-                // Positions only, and positions + normals: the same values.
+                // Positions only, and positions + normals (the 4-influence fast path runs when no
+                // tangents are asked): the same values, to rounding.
+                let near = |a: &[Vec3], b: &[Vec3]| {
+                    a.iter()
+                        .zip(b)
+                        .all(|(x, y)| ((*x - *y).length() as f64) < tol * 10.0)
+                };
                 let mut p2 = vec![Vec3::ZERO; n];
                 let mut n2 = vec![Vec3::ZERO; n];
                 mesh.skin(&pal, &[], &mut p2, &mut [], &mut []).unwrap();
-                assert_eq!(p2, p);
+                assert!(near(&p2, &p), "width {width}: positions only");
                 mesh.skin(&pal, &[], &mut p2, &mut n2, &mut []).unwrap();
-                assert_eq!(n2, nr);
+                assert!(
+                    near(&p2, &p) && near(&n2, &nr),
+                    "width {width}: positions and normals"
+                );
                 // The batch over 3 frames equals frame by frame.
                 let mut mats3 = mats.clone();
                 mats3.extend(mats.iter().map(|m| *m * Mat4::from_rotation_x(0.3)));

@@ -20,9 +20,10 @@ pub(super) trait Kernel: Sync {
     fn tangent(&self, b: &Self::Blend, t: Vec3) -> Vec3;
 }
 
-/// Runs `k` over every vertex of `mesh` (inputs checked by the caller).
+/// Runs `k` over the vertices of `mesh` from `start` on (inputs checked by the caller).
 pub(super) fn run<K: Kernel>(
     k: &K,
+    start: usize,
     mesh: &SkinnedMesh,
     morph_weights: &[Real],
     positions: &mut [Vec3],
@@ -34,6 +35,7 @@ pub(super) fn run<K: Kernel>(
     match (four, !normals.is_empty(), !tangents.is_empty()) {
         (true, false, false) => vertices::<K, 4, false, false>(
             k,
+            start,
             mesh,
             morph,
             morph_weights,
@@ -43,6 +45,7 @@ pub(super) fn run<K: Kernel>(
         ),
         (true, true, false) => vertices::<K, 4, true, false>(
             k,
+            start,
             mesh,
             morph,
             morph_weights,
@@ -52,6 +55,7 @@ pub(super) fn run<K: Kernel>(
         ),
         (true, false, true) => vertices::<K, 4, false, true>(
             k,
+            start,
             mesh,
             morph,
             morph_weights,
@@ -61,6 +65,7 @@ pub(super) fn run<K: Kernel>(
         ),
         (true, true, true) => vertices::<K, 4, true, true>(
             k,
+            start,
             mesh,
             morph,
             morph_weights,
@@ -70,6 +75,7 @@ pub(super) fn run<K: Kernel>(
         ),
         (false, false, false) => vertices::<K, 0, false, false>(
             k,
+            start,
             mesh,
             morph,
             morph_weights,
@@ -79,6 +85,7 @@ pub(super) fn run<K: Kernel>(
         ),
         (false, true, false) => vertices::<K, 0, true, false>(
             k,
+            start,
             mesh,
             morph,
             morph_weights,
@@ -88,6 +95,7 @@ pub(super) fn run<K: Kernel>(
         ),
         (false, false, true) => vertices::<K, 0, false, true>(
             k,
+            start,
             mesh,
             morph,
             morph_weights,
@@ -97,6 +105,7 @@ pub(super) fn run<K: Kernel>(
         ),
         (false, true, true) => vertices::<K, 0, true, true>(
             k,
+            start,
             mesh,
             morph,
             morph_weights,
@@ -113,6 +122,7 @@ pub(super) fn run<K: Kernel>(
 #[inline(always)]
 fn vertices<K: Kernel, const W: usize, const N: bool, const T: bool>(
     k: &K,
+    start: usize,
     mesh: &SkinnedMesh,
     morph: bool,
     morph_weights: &[Real],
@@ -125,7 +135,7 @@ fn vertices<K: Kernel, const W: usize, const N: bool, const T: bool>(
     let n = mesh.positions.len();
     let (joints, weights) = (&inf.joints[..n * width], &inf.weights[..n * width]);
     let (base_p, positions) = (&mesh.positions[..n], &mut positions[..n]);
-    for v in 0..n {
+    for v in start..n {
         let (j, w) = (
             &joints[v * width..][..width],
             &weights[v * width..][..width],
@@ -148,7 +158,7 @@ fn vertices<K: Kernel, const W: usize, const N: bool, const T: bool>(
             } else {
                 mesh.normals[v]
             };
-            normals[v] = k.normal(&b, nrm).normalize_or_zero();
+            normals[v] = normalize(k.normal(&b, nrm));
         }
         if T {
             let t = mesh.tangents[v];
@@ -157,9 +167,68 @@ fn vertices<K: Kernel, const W: usize, const N: bool, const T: bool>(
             } else {
                 t.truncate()
             };
-            tangents[v] = k.tangent(&b, d).normalize_or_zero().extend(t.w);
+            tangents[v] = normalize(k.tangent(&b, d)).extend(t.w);
         }
     }
+}
+
+/// Vertex `v`'s position, morphed when `morph`.
+#[inline(always)]
+pub(super) fn position(mesh: &SkinnedMesh, morph: bool, weights: &[Real], v: usize) -> Vec3 {
+    if morph {
+        morphed_position(mesh, weights, v)
+    } else {
+        mesh.positions[v]
+    }
+}
+
+/// Vertex `v`'s normal, morphed when `morph`.
+#[inline(always)]
+pub(super) fn normal(mesh: &SkinnedMesh, morph: bool, weights: &[Real], v: usize) -> Vec3 {
+    if morph {
+        morphed_normal(mesh, weights, v)
+    } else {
+        mesh.normals[v]
+    }
+}
+
+/// Four vectors as three lane vectors `(x₀..x₃), (y₀..y₃), (z₀..z₃)` (one 4 x 4 transpose).
+#[inline(always)]
+pub(super) fn lanes(v: [Vec3; 4]) -> [Vec4; 3] {
+    let t = Mat4::from_cols(
+        v[0].extend(0.0),
+        v[1].extend(0.0),
+        v[2].extend(0.0),
+        v[3].extend(0.0),
+    )
+    .transpose();
+    [t.x_axis, t.y_axis, t.z_axis]
+}
+
+/// The inverse of [`lanes`], into `out[..4]`.
+#[inline(always)]
+pub(super) fn unlanes(x: Vec4, y: Vec4, z: Vec4, out: &mut [Vec3]) {
+    let t = Mat4::from_cols(x, y, z, Vec4::ZERO).transpose();
+    out[0] = t.x_axis.truncate();
+    out[1] = t.y_axis.truncate();
+    out[2] = t.z_axis.truncate();
+    out[3] = t.w_axis.truncate();
+}
+
+/// `(x, y, z)` lanes scaled to unit length; lanes of length 0 stay 0 (branch-free: the squared
+/// length is clamped to the smallest normal number, so a zero vector is scaled by a finite
+/// factor).
+#[inline(always)]
+pub(super) fn normalize_lanes(x: Vec4, y: Vec4, z: Vec4) -> [Vec4; 3] {
+    let l2 = (x * x + y * y + z * z).max(Vec4::splat(Real::MIN_POSITIVE));
+    let s = Vec4::ONE / l2.sqrt();
+    [x * s, y * s, z * s]
+}
+
+/// Unit length, or zero for a zero vector, without a branch (as [`normalize_lanes`]).
+#[inline(always)]
+pub(super) fn normalize(v: Vec3) -> Vec3 {
+    v * (1.0 / v.length_squared().max(Real::MIN_POSITIVE).sqrt())
 }
 
 #[inline]

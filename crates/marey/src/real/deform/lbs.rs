@@ -6,7 +6,7 @@
 //! with `A` itself.
 
 use super::super::prelude::*;
-use super::kernel::{run, Kernel};
+use super::kernel::{lanes, normal, normalize_lanes, position, run, unlanes, Kernel};
 use super::{Palette, SkinnedMesh};
 use glam::Vec4Swizzles;
 
@@ -83,12 +83,87 @@ pub(super) fn skin_linear(
     normals: &mut [Vec3],
     tangents: &mut [Vec4],
 ) {
-    run(
-        &Linear(&palette.matrices),
-        mesh,
-        morph_weights,
-        positions,
-        normals,
-        tangents,
+    let mut done = 0;
+    if mesh.influences.width == 4 && tangents.is_empty() {
+        let morph = morph_weights.iter().any(|&w| w != 0.0);
+        done = match (morph, normals.is_empty()) {
+            (false, true) => {
+                four::<false, false>(&palette.rows, mesh, morph_weights, positions, normals)
+            }
+            (false, false) => {
+                four::<false, true>(&palette.rows, mesh, morph_weights, positions, normals)
+            }
+            (true, true) => {
+                four::<true, false>(&palette.rows, mesh, morph_weights, positions, normals)
+            }
+            (true, false) => {
+                four::<true, true>(&palette.rows, mesh, morph_weights, positions, normals)
+            }
+        };
+    }
+    let k = Linear(&palette.matrices);
+    run(&k, done, mesh, morph_weights, positions, normals, tangents);
+}
+
+/// The fast path for 4 influences, positions and (when `N`) normals: four vertices at a time.
+/// Each vertex blends the rows `(aᵢ₀, aᵢ₁, aᵢ₂, tᵢ)` of its joints' affine parts (SIMD across a
+/// row); one transpose per row then puts the four vertices in the lanes of each entry, so that
+/// the transform, the cofactors and the normalisation run once for four vertices. Returns the
+/// number of vertices done (a multiple of 4).
+#[inline(never)]
+fn four<const M: bool, const N: bool>(
+    rows: &[[Vec4; 3]],
+    mesh: &SkinnedMesh,
+    mw: &[Real],
+    positions: &mut [Vec3],
+    normals: &mut [Vec3],
+) -> usize {
+    let chunks = mesh.positions.len() / 4;
+    let (joints, weights) = (
+        &mesh.influences.joints[..16 * chunks],
+        &mesh.influences.weights[..16 * chunks],
     );
+    for c in 0..chunks {
+        let mut r = [[Vec4::ZERO; 3]; 4];
+        for (i, r) in r.iter_mut().enumerate() {
+            let (j, w) = (
+                &joints[16 * c + 4 * i..][..4],
+                &weights[16 * c + 4 * i..][..4],
+            );
+            let (m0, m1, m2, m3) = (
+                &rows[j[0] as usize],
+                &rows[j[1] as usize],
+                &rows[j[2] as usize],
+                &rows[j[3] as usize],
+            );
+            for k in 0..3 {
+                r[k] = (m0[k] * w[0] + m1[k] * w[1]) + (m2[k] * w[2] + m3[k] * w[3]);
+            }
+        }
+        // a[row]: columns = the lanes of (a_row0, a_row1, a_row2, t_row).
+        let a = [0, 1, 2].map(|k| Mat4::from_cols(r[0][k], r[1][k], r[2][k], r[3][k]).transpose());
+        let v = 4 * c;
+        let [px, py, pz] = lanes([0, 1, 2, 3].map(|i| position(mesh, M, mw, v + i)));
+        let row = |m: &Mat4| m.x_axis * px + m.y_axis * py + m.z_axis * pz + m.w_axis;
+        unlanes(row(&a[0]), row(&a[1]), row(&a[2]), &mut positions[v..v + 4]);
+        if N {
+            let [nx, ny, nz] = lanes([0, 1, 2, 3].map(|i| normal(mesh, M, mw, v + i)));
+            let (a00, a01, a02) = (a[0].x_axis, a[0].y_axis, a[0].z_axis);
+            let (a10, a11, a12) = (a[1].x_axis, a[1].y_axis, a[1].z_axis);
+            let (a20, a21, a22) = (a[2].x_axis, a[2].y_axis, a[2].z_axis);
+            // n' = cof(A) n, cof(A)ᵢⱼ = (-1)^(i+j) minor(i, j).
+            let x = (a11 * a22 - a12 * a21) * nx
+                + (a12 * a20 - a10 * a22) * ny
+                + (a10 * a21 - a11 * a20) * nz;
+            let y = (a02 * a21 - a01 * a22) * nx
+                + (a00 * a22 - a02 * a20) * ny
+                + (a01 * a20 - a00 * a21) * nz;
+            let z = (a01 * a12 - a02 * a11) * nx
+                + (a02 * a10 - a00 * a12) * ny
+                + (a00 * a11 - a01 * a10) * nz;
+            let [x, y, z] = normalize_lanes(x, y, z);
+            unlanes(x, y, z, &mut normals[v..v + 4]);
+        }
+    }
+    4 * chunks
 }

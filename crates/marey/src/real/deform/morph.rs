@@ -45,7 +45,7 @@ impl SkinnedMesh {
         tangents: &mut [Vec4],
     ) -> Result<()> {
         self.check_outputs(morph_weights, positions, normals, tangents, 1)?;
-        run(&Rest, self, morph_weights, positions, normals, tangents);
+        run(&Rest, 0, self, morph_weights, positions, normals, tangents);
         Ok(())
     }
 }

@@ -23,6 +23,8 @@ pub enum Method {
 pub struct Palette {
     pub(super) method: Method,
     pub(super) matrices: Vec<Mat4>,
+    /// The rows `(aᵢ₀, aᵢ₁, aᵢ₂, tᵢ)` of each matrix's affine part (the fast paths' layout).
+    pub(super) rows: Vec<[Vec4; 3]>,
     /// The rigid parts `[Rᵢ | tᵢ]` (all methods but `Linear`).
     pub(super) dqs: Vec<DualQuat>,
     /// The stretches `Sᵢ = Rᵢᵀ Aᵢ`, columns with `w = 0` (all methods but `Linear`).
@@ -43,6 +45,7 @@ impl Palette {
         Palette {
             method,
             matrices: vec![Mat4::IDENTITY; num_joints],
+            rows: vec![[Vec4::X, Vec4::Y, Vec4::Z]; num_joints],
             dqs: vec![DualQuat::IDENTITY; split],
             stretch: vec![[Vec4::X, Vec4::Y, Vec4::Z]; split],
             has_stretch: false,
@@ -74,6 +77,9 @@ impl Palette {
     /// [`update`](Self::update) after its checks.
     pub(super) fn convert(&mut self, matrices: &[Mat4]) {
         self.matrices.copy_from_slice(matrices);
+        for (r, m) in self.rows.iter_mut().zip(matrices) {
+            *r = [m.row(0), m.row(1), m.row(2)];
+        }
         if self.method == Method::Linear {
             return;
         }

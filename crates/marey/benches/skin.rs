@@ -1,0 +1,189 @@
+//! Skinning benchmarks: positions + normals, 4 influences per vertex, f32, per vertex, by
+//! [`Method`]: a synthetic mesh sized like Fox (1728 vertices, 24 joints) and a
+//! 1,000,000-vertex mesh (throughput in bytes, counting 72 bytes moved per vertex: position,
+//! normal, 4 `u16` joints and 4 `f32` weights read, position and normal written). `stream` is
+//! the memory-bound floor on the same data: it reads and writes the same bytes with one
+//! multiply-add per vertex.
+//!
+//! One thread: [`SkinnedMesh::skin`], timed as the thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`;
+//! `MAREY_BENCH_WALL=1` for wall time). Two threads: [`skin_frames`] over 8 frames (2 for the
+//! large mesh) on a 2-thread rayon pool, wall time, per vertex and frame.
+//!
+//! `cargo bench -p marey --bench skin`
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use marey::f32::deform::*;
+use marey::f32::{Mat4, Quat, Vec3};
+use std::hint::black_box;
+use std::time::{Duration, Instant};
+
+/// Nanoseconds this thread has run on a CPU (`CLOCK_THREAD_CPUTIME_ID`), on Linux.
+#[cfg(target_os = "linux")]
+fn cpu_ns() -> Option<u64> {
+    #[repr(C)]
+    struct Timespec {
+        sec: i64,
+        nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+    }
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    if std::env::var_os("MAREY_BENCH_WALL").is_some() {
+        return None;
+    }
+    let mut ts = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux) into `ts`.
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    (rc == 0).then(|| ts.sec as u64 * 1_000_000_000 + ts.nsec as u64)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn cpu_ns() -> Option<u64> {
+    None
+}
+
+/// Runs `f` `iters` times and returns the thread's CPU time (or wall time) for all of them.
+fn timed(iters: u64, mut f: impl FnMut()) -> Duration {
+    let (c0, w0) = (cpu_ns(), Instant::now());
+    for _ in 0..iters {
+        f();
+    }
+    match (c0, cpu_ns()) {
+        (Some(a), Some(b)) => Duration::from_nanos(b - a),
+        _ => w0.elapsed(),
+    }
+}
+
+/// A small deterministic generator (xorshift).
+struct Rng(u64);
+impl Rng {
+    fn next(&mut self) -> f32 {
+        self.0 ^= self.0 << 13;
+        self.0 ^= self.0 >> 7;
+        self.0 ^= self.0 << 17;
+        (self.0 >> 40) as f32 / (1u64 << 24) as f32
+    }
+}
+
+/// `vertices` on a grid of triangles, 4 distinct joints each out of `joints` with decreasing
+/// weights; neighbouring vertices share joints, as painted weights do.
+fn mesh(vertices: usize, joints: usize) -> SkinnedMesh {
+    let mut r = Rng(0x9e37_79b9_7f4a_7c15);
+    let cols = (vertices as f32).sqrt() as usize;
+    let mut raw = RawMesh {
+        influences_per_vertex: 4,
+        ..RawMesh::default()
+    };
+    for v in 0..vertices {
+        let (x, y) = ((v % cols) as f32, (v / cols) as f32);
+        raw.positions.push(Vec3::new(x * 0.01, y * 0.01, r.next()));
+        raw.normals
+            .push(Vec3::new(r.next() - 0.5, r.next() - 0.5, 1.0).normalize());
+        let base = (v * joints / vertices) as u32;
+        for k in 0..4u32 {
+            raw.joints.push((base + k * 3) % joints as u32);
+        }
+        let w = [
+            0.4 + 0.3 * r.next(),
+            0.2 * r.next(),
+            0.1 * r.next(),
+            0.05 * r.next(),
+        ];
+        raw.weights.extend(w);
+    }
+    for v in 0..vertices.saturating_sub(cols + 1) {
+        if v % cols != cols - 1 {
+            let v = v as u32;
+            let c = cols as u32;
+            raw.indices
+                .extend([v, v + 1, v + c, v + 1, v + c + 1, v + c]);
+        }
+    }
+    SkinnedMesh::from_raw(&raw, joints).unwrap().0
+}
+
+/// Rigid skinning matrices, a different pose per frame.
+fn matrices(joints: usize, frame: usize) -> Vec<Mat4> {
+    (0..joints)
+        .map(|j| {
+            let a = 0.1 * frame as f32 + 0.37 * j as f32;
+            Mat4::from_rotation_translation(
+                Quat::from_rotation_x(a) * Quat::from_rotation_y(0.5 * a),
+                Vec3::new(a.sin(), 0.1 * j as f32, a.cos()),
+            )
+        })
+        .collect()
+}
+
+const METHODS: [(&str, Method); 2] = [("lbs", Method::Linear), ("dqs", Method::DualQuat)];
+
+fn bench(c: &mut Criterion) {
+    let mut group = c.benchmark_group("skin");
+    group.sample_size(20);
+    group.warm_up_time(Duration::from_millis(500));
+    group.measurement_time(Duration::from_secs(2));
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(2)
+        .build()
+        .unwrap();
+    for (label, vertices) in [("fox", 1728usize), ("1M", 1_000_000)] {
+        let joints = 24;
+        let m = mesh(vertices, joints);
+        let mut pos = vec![Vec3::ZERO; vertices];
+        let mut nrm = vec![Vec3::ZERO; vertices];
+        if vertices >= 1_000_000 {
+            group.throughput(Throughput::Bytes(72 * vertices as u64));
+        } else {
+            group.throughput(Throughput::Elements(vertices as u64));
+        }
+        group.bench_function(BenchmarkId::new("stream/1t", label), |b| {
+            let (src_p, src_n, w) = (m.positions(), m.normals(), m.influences().weights());
+            let j = m.influences().joints();
+            b.iter_custom(|iters| {
+                timed(iters, || {
+                    for v in 0..vertices {
+                        let s = w[4 * v] + w[4 * v + 3] + (j[4 * v] ^ j[4 * v + 3]) as f32;
+                        pos[v] = src_p[v] * s + src_n[v];
+                        nrm[v] = src_n[v] * s;
+                    }
+                    black_box(&pos);
+                })
+            })
+        });
+        for (name, method) in METHODS {
+            let pal = Palette::from_matrices(method, &matrices(joints, 1)).unwrap();
+            group.bench_function(BenchmarkId::new(format!("{name}/1t"), label), |b| {
+                b.iter_custom(|iters| {
+                    timed(iters, || {
+                        m.skin(&pal, &[], &mut pos, &mut nrm, &mut []).unwrap();
+                        black_box(&pos);
+                    })
+                })
+            });
+        }
+        let frames = if vertices >= 1_000_000 { 2 } else { 8 };
+        let all: Vec<Mat4> = (0..frames).flat_map(|f| matrices(joints, f)).collect();
+        let mut fpos = vec![Vec3::ZERO; frames * vertices];
+        let mut fnrm = vec![Vec3::ZERO; frames * vertices];
+        if vertices >= 1_000_000 {
+            group.throughput(Throughput::Bytes(72 * (frames * vertices) as u64));
+        } else {
+            group.throughput(Throughput::Elements((frames * vertices) as u64));
+        }
+        for (name, method) in METHODS {
+            group.bench_function(BenchmarkId::new(format!("{name}/2t"), label), |b| {
+                b.iter(|| {
+                    pool.install(|| {
+                        skin_frames(&m, method, &all, &[], &mut fpos, &mut fnrm, &mut []).unwrap()
+                    });
+                    black_box(&fpos);
+                })
+            });
+        }
+    }
+    group.finish();
+}
+
+criterion_group!(benches, bench);
+criterion_main!(benches);
