@@ -32,6 +32,7 @@ pub fn skin_frames(
         });
     }
     let frames = matrices.len() / j;
+    mesh.check_method(method)?;
     mesh.check_outputs(morph_weights, positions, normals, tangents, frames)?;
     super::palette::check_matrices(matrices)?;
     let v = mesh.num_vertices();

@@ -54,6 +54,8 @@ pub struct SkinnedMesh {
     pub(super) influences: Influences,
     pub(super) morphs: Vec<MorphTarget>,
     pub(super) num_joints: usize,
+    /// Centres of rotation, one per vertex, or empty.
+    pub(super) centers: Vec<Vec3>,
 }
 
 fn check_vec3(what: &'static str, v: &[Vec3]) -> Result<()> {
@@ -152,6 +154,7 @@ impl SkinnedMesh {
                 influences,
                 morphs: raw.morph_targets.clone(),
                 num_joints,
+                centers: Vec::new(),
             },
             report,
         ))
@@ -220,8 +223,9 @@ impl SkinnedMesh {
     /// # Errors
     /// [`Error::Length`] if the palette's size differs from [`num_joints`](Self::num_joints),
     /// `morph_weights` is neither empty nor one per target, or an output has the wrong length;
-    /// [`Error::InvalidArgument`] for normals or tangents the mesh lacks; [`Error::NonFinite`] for
-    /// a non-finite morph weight.
+    /// [`Error::InvalidArgument`] for normals or tangents the mesh lacks, or for
+    /// [`Method::CenterOfRotation`] on a mesh without centres; [`Error::NonFinite`] for a
+    /// non-finite morph weight.
     pub fn skin(
         &self,
         palette: &Palette,
@@ -231,6 +235,7 @@ impl SkinnedMesh {
         tangents: &mut [Vec4],
     ) -> Result<()> {
         check_len("palette", palette.num_joints(), self.num_joints, false)?;
+        self.check_method(palette.method)?;
         self.check_outputs(morph_weights, positions, normals, tangents, 1)?;
         self.skin_unchecked(palette, morph_weights, positions, normals, tangents);
         Ok(())
@@ -246,6 +251,9 @@ impl SkinnedMesh {
         tangents: &mut [Vec4],
     ) {
         match palette.method {
+            Method::CenterOfRotation => {
+                super::cor::skin_centred(self, palette, morph_weights, positions, normals, tangents)
+            }
             Method::Linear => {
                 super::lbs::skin_linear(self, palette, morph_weights, positions, normals, tangents)
             }
@@ -258,6 +266,19 @@ impl SkinnedMesh {
                 tangents,
             ),
         }
+    }
+
+    /// Centre-of-rotation skinning needs the centres.
+    pub(super) fn check_method(&self, method: Method) -> Result<()> {
+        if method == Method::CenterOfRotation && self.centers.is_empty() {
+            return Err(Error::InvalidArgument {
+                what: "method",
+                message: "CenterOfRotation needs the centres: build the mesh with \
+                          with_centers_of_rotation (or with_centers) first"
+                    .into(),
+            });
+        }
+        Ok(())
     }
 
     /// Checks a call's palette, weights and outputs (`frames` of them).

@@ -23,6 +23,7 @@
 //! | [`Method`] | positions | normals | tangents |
 //! |---|---|---|---|
 //! | `Linear` | `M v`, `M = Σ wᵢ Mᵢ` | adjugate of `M`'s 3 x 3 part, normalised | `M`'s 3 x 3 part, normalised, `w` kept |
+//! | `CenterOfRotation` | `R(q) S (v - c) + M c`: `q` the blended rotations, `c` the vertex's centre | `R(q) cof(S) n` | `R(q) S t` |
 //! | `DualQuat` | `q (S v)`: `q` the blended rigid parts, `S` the blended stretch | `q (cof(S) n)` | `q (S t)` |
 //!
 //! ```
@@ -46,6 +47,8 @@
 //! ```
 
 pub mod batch;
+pub mod centers;
+pub mod cor;
 pub mod dqs;
 pub mod dual_quat;
 pub mod influences;
@@ -57,6 +60,7 @@ pub mod palette;
 mod polar;
 
 pub use batch::skin_frames;
+pub use centers::CorOptions;
 pub use dual_quat::DualQuat;
 pub use influences::{InfluenceReport, Influences, WEIGHT_TOLERANCE};
 pub use mesh::{MorphTarget, RawMesh, SkinnedMesh};

@@ -14,6 +14,10 @@ pub enum Method {
     /// Dual quaternion skinning (Kavan et al. 2007/2008), scale and shear by the two-phase
     /// method (see [`dqs`](super::dqs)): no candy-wrapper collapse, some bulging at bent joints.
     DualQuat,
+    /// Optimised centres of rotation (Le and Hodgins 2016, see [`cor`](super::cor)): rotations
+    /// blended as quaternions about each vertex's precomputed centre, which moves by linear
+    /// blending. Needs [`SkinnedMesh::with_centers_of_rotation`](super::SkinnedMesh::with_centers_of_rotation).
+    CenterOfRotation,
 }
 
 /// One frame's skinning palette for a [`Method`]: built once per frame from the skinning matrices
