@@ -9,6 +9,10 @@
 //! `MAREY_BENCH_WALL=1` for wall time). Two threads: [`skin_frames`] over 8 frames (2 for the
 //! large mesh) on a 2-thread rayon pool, wall time, per vertex and frame.
 //!
+//! `cor` on the large mesh uses given centres (halfway to the origin) instead of precomputed
+//! ones: its random weights would make the precomputation slow, and the per-vertex cost does not
+//! depend on the centres. The precomputation's time on the Fox-sized mesh is printed.
+//!
 //! `cargo bench -p marey --bench skin`
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
@@ -116,13 +120,17 @@ fn matrices(joints: usize, frame: usize) -> Vec<Mat4> {
         .collect()
 }
 
-const METHODS: [(&str, Method); 2] = [("lbs", Method::Linear), ("dqs", Method::DualQuat)];
+const METHODS: [(&str, Method); 3] = [
+    ("lbs", Method::Linear),
+    ("dqs", Method::DualQuat),
+    ("cor", Method::CenterOfRotation),
+];
 
 fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("skin");
     group.sample_size(20);
     group.warm_up_time(Duration::from_millis(500));
-    group.measurement_time(Duration::from_secs(2));
+    group.measurement_time(Duration::from_secs(1));
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(2)
         .build()
@@ -130,6 +138,17 @@ fn bench(c: &mut Criterion) {
     for (label, vertices) in [("fox", 1728usize), ("1M", 1_000_000)] {
         let joints = 24;
         let m = mesh(vertices, joints);
+        let m = if vertices < 1_000_000 {
+            let t = Instant::now();
+            let m = m.with_centers_of_rotation(&CorOptions::default()).unwrap();
+            println!("centres of rotation for {label}: {:?}", t.elapsed());
+            m
+        } else {
+            // The large mesh's random weights make the precomputation needlessly slow; the
+            // per-vertex cost does not depend on where the centres are.
+            let c = m.positions().iter().map(|p| *p * 0.5).collect();
+            m.with_centers(c).unwrap()
+        };
         let mut pos = vec![Vec3::ZERO; vertices];
         let mut nrm = vec![Vec3::ZERO; vertices];
         if vertices >= 1_000_000 {

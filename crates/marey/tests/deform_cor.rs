@@ -259,3 +259,74 @@ fn bend_without_bulge() {
     // ... and loses less than linear blending on the inside of the bend.
     assert!(c.1 > l.1, "CoR {c:?} LBS {l:?}");
 }
+
+/// The 4-influence fast paths (taken when no tangents are asked) and the general per-vertex
+/// path (taken with tangents) agree, for every method, with and without morph targets, on a
+/// mesh whose vertex count is not a multiple of 4.
+#[test]
+fn fast_paths_match_the_general_path() {
+    let mut raw = cylinder();
+    raw.positions.truncate(RING * 20 + 3);
+    raw.normals.truncate(RING * 20 + 3);
+    let n = raw.positions.len();
+    raw.indices.retain(|_| false);
+    for v in 0..n as u32 - 2 {
+        raw.indices.extend([v, v + 1, v + 2]);
+    }
+    raw.influences_per_vertex = 4;
+    raw.joints = (0..n)
+        .flat_map(|v| [v % 5, (v + 1) % 5, (v + 3) % 5, (v + 4) % 5].map(|j| j as u32))
+        .collect();
+    raw.weights = (0..n)
+        .flat_map(|v| [0.5, 0.1 + 0.01 * (v % 7) as f64, 0.2, 0.05])
+        .collect();
+    raw.tangents = vec![marey::f64::Vec4::new(0.0, 0.0, 1.0, -1.0); n];
+    raw.morph_targets.push(MorphTarget {
+        positions: (0..n)
+            .map(|v| Vec3::new(0.0, 0.01 * v as f64, 0.0))
+            .collect(),
+        normals: vec![Vec3::new(0.1, 0.0, 0.0); n],
+        tangents: vec![],
+    });
+    let mesh = SkinnedMesh::from_raw(&raw, 5).unwrap().0;
+    let mesh = mesh
+        .with_centers_of_rotation(&CorOptions::default())
+        .unwrap();
+    let m: Vec<Mat4> = (0..5)
+        .map(|k| {
+            Mat4::from_rotation_translation(
+                Quat::from_axis_angle(
+                    Vec3::new(1.0, 0.5 * k as f64, -1.0).normalize(),
+                    0.7 * k as f64 + 2.5,
+                ),
+                Vec3::new(0.2 * k as f64, -1.0, 0.5),
+            )
+        })
+        .collect();
+    for method in [Method::Linear, Method::DualQuat, Method::CenterOfRotation] {
+        let pal = Palette::from_matrices(method, &m).unwrap();
+        assert!(!pal.has_stretch(), "rigid matrices: the fast paths apply");
+        for w in [&[][..], &[0.7][..]] {
+            let (mut p1, mut n1) = (vec![Vec3::ZERO; n], vec![Vec3::ZERO; n]);
+            let (mut p2, mut n2, mut t2) = (
+                vec![Vec3::ZERO; n],
+                vec![Vec3::ZERO; n],
+                vec![marey::f64::Vec4::ZERO; n],
+            );
+            mesh.skin(&pal, w, &mut p1, &mut n1, &mut []).unwrap();
+            mesh.skin(&pal, w, &mut p2, &mut n2, &mut t2).unwrap();
+            for v in 0..n {
+                assert!(
+                    (p1[v] - p2[v]).length() < 1e-12,
+                    "{method:?} {w:?} vertex {v}: {} {}",
+                    p1[v],
+                    p2[v]
+                );
+                assert!(
+                    (n1[v] - n2[v]).length() < 1e-12,
+                    "{method:?} {w:?} vertex {v} normal"
+                );
+            }
+        }
+    }
+}

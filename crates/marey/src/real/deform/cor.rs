@@ -15,7 +15,10 @@
 //! tangents `R(q) S t`. With no stretch this is the paper's formula; with one joint it is `Mᵢ v`.
 
 use super::super::prelude::*;
-use super::kernel::{run, Kernel};
+use super::kernel::{
+    lanes, load_lanes, normal, normalize_lanes, position, rotate_lanes, run, signed_weights,
+    store_lanes, Kernel,
+};
 use super::lbs::{blend_columns, cross, Columns};
 use super::{DualQuat, Palette, SkinnedMesh};
 
@@ -108,13 +111,125 @@ pub(super) fn skin_centred(
             centers,
         };
         run(&k, 0, mesh, morph_weights, positions, normals, tangents);
-    } else {
-        let k = Centred::<false> {
-            matrices,
-            dqs,
-            stretch,
-            centers,
-        };
-        run(&k, 0, mesh, morph_weights, positions, normals, tangents);
+        return;
     }
+    let mut done = 0;
+    if mesh.influences.width == 4 && tangents.is_empty() {
+        let morph = morph_weights.iter().any(|&w| w != 0.0);
+        let pal = (&palette.rows[..], dqs);
+        done = match (morph, normals.is_empty()) {
+            (false, true) => fast::<false, false>(pal, mesh, morph_weights, positions, normals),
+            (false, false) => fast::<false, true>(pal, mesh, morph_weights, positions, normals),
+            (true, true) => fast::<true, false>(pal, mesh, morph_weights, positions, normals),
+            (true, false) => fast::<true, true>(pal, mesh, morph_weights, positions, normals),
+        };
+    }
+    let k = Centred::<false> {
+        matrices,
+        dqs,
+        stretch,
+        centers,
+    };
+    run(&k, done, mesh, morph_weights, positions, normals, tangents);
+}
+
+/// The palette the fast path reads: matrix rows and rigid parts.
+type Rows<'a> = (&'a [[Vec4; 3]], &'a [DualQuat]);
+
+/// The rigid fast path for 4 influences, positions and (when `N`) normals, four vertices at a
+/// time: each vertex blends its joints' matrix rows (for `M c`) and rotations (SIMD across a
+/// row or quaternion); transposes put four vertices in the lanes for the rest. Returns the
+/// number of vertices done (a multiple of 4).
+#[inline(always)]
+fn four<const M: bool, const N: bool>(
+    (rows, dqs): Rows<'_>,
+    mesh: &SkinnedMesh,
+    mw: &[Real],
+    positions: &mut [Vec3],
+    normals: &mut [Vec3],
+) -> usize {
+    let chunks = mesh.positions.len() / 4;
+    let inf = &mesh.influences;
+    let (joints, weights) = (&inf.joints[..16 * chunks], &inf.weights[..16 * chunks]);
+    for c in 0..chunks {
+        let mut r = [[Vec4::ZERO; 3]; 4];
+        let mut q = [Vec4::ZERO; 4];
+        for i in 0..4 {
+            let (j, w) = (
+                &joints[16 * c + 4 * i..][..4],
+                &weights[16 * c + 4 * i..][..4],
+            );
+            let j = [0, 1, 2, 3].map(|k| j[k] as usize);
+            let m = j.map(|j| &rows[j]);
+            for k in 0..3 {
+                r[i][k] = (m[0][k] * w[0] + m[1][k] * w[1]) + (m[2][k] * w[2] + m[3][k] * w[3]);
+            }
+            let real = j.map(|j| Vec4::from(dqs[j].real));
+            let s = signed_weights(real, w);
+            q[i] = (real[0] * s.x + real[1] * s.y) + (real[2] * s.z + real[3] * s.w);
+        }
+        let a = [0, 1, 2].map(|k| Mat4::from_cols(r[0][k], r[1][k], r[2][k], r[3][k]).transpose());
+        let ql = Mat4::from_cols(q[0], q[1], q[2], q[3]).transpose();
+        let (qx, qy, qz, qw) = (ql.x_axis, ql.y_axis, ql.z_axis, ql.w_axis);
+        let s = Vec4::splat(2.0) / (qx * qx + qy * qy + qz * qz + qw * qw);
+        let (u, w) = ([qx, qy, qz], qw);
+        let v = 4 * c;
+        let cl = load_lanes(&mesh.centers[v..]);
+        let lc = a.map(|m| m.x_axis * cl[0] + m.y_axis * cl[1] + m.z_axis * cl[2] + m.w_axis);
+        let p = if M {
+            lanes([0, 1, 2, 3].map(|i| position(mesh, M, mw, v + i)))
+        } else {
+            load_lanes(&mesh.positions[v..])
+        };
+        let p = rotate_lanes(u, w, s, [0, 1, 2].map(|i| p[i] - cl[i]));
+        store_lanes(
+            p[0] + lc[0],
+            p[1] + lc[1],
+            p[2] + lc[2],
+            &mut positions[v..v + 4],
+        );
+        if N {
+            let n = if M {
+                lanes([0, 1, 2, 3].map(|i| normal(mesh, M, mw, v + i)))
+            } else {
+                load_lanes(&mesh.normals[v..])
+            };
+            // A rotation keeps lengths: normalise the input, off the critical path.
+            let n = normalize_lanes(n[0], n[1], n[2]);
+            let [x, y, z] = rotate_lanes(u, w, s, n);
+            store_lanes(x, y, z, &mut normals[v..v + 4]);
+        }
+    }
+    4 * chunks
+}
+
+/// [`four`] in an AVX2 + FMA build where the CPU has them (checked at run time, cached by
+/// `std`): the same code, VEX-encoded.
+#[inline(never)]
+fn fast<const M: bool, const N: bool>(
+    palette: Rows<'_>,
+    mesh: &SkinnedMesh,
+    mw: &[Real],
+    positions: &mut [Vec3],
+    normals: &mut [Vec3],
+) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn avx2<const M: bool, const N: bool>(
+            palette: Rows<'_>,
+            mesh: &SkinnedMesh,
+            mw: &[Real],
+            positions: &mut [Vec3],
+            normals: &mut [Vec3],
+        ) -> usize {
+            four::<M, N>(palette, mesh, mw, positions, normals)
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU supports AVX2 and FMA, checked just above.
+            return unsafe { avx2::<M, N>(palette, mesh, mw, positions, normals) };
+        }
+    }
+    four::<M, N>(palette, mesh, mw, positions, normals)
 }

@@ -11,7 +11,10 @@
 //! identity (rigid skeletons, the usual case) the palette skips the first phase.
 
 use super::super::prelude::*;
-use super::kernel::{lanes, normal, normalize_lanes, position, run, unlanes, Kernel};
+use super::kernel::{
+    cross_lanes, lanes, load_lanes, normal, normalize_lanes, position, rotate_lanes, run,
+    signed_weights, store_lanes, Kernel,
+};
 use super::lbs::cross;
 use super::{DualQuat, Palette, SkinnedMesh};
 
@@ -104,39 +107,21 @@ pub(super) fn skin_dual_quat(
     if mesh.influences.width == 4 && tangents.is_empty() {
         let morph = morph_weights.iter().any(|&w| w != 0.0);
         done = match (morph, normals.is_empty()) {
-            (false, true) => four::<false, false>(dqs, mesh, morph_weights, positions, normals),
-            (false, false) => four::<false, true>(dqs, mesh, morph_weights, positions, normals),
-            (true, true) => four::<true, false>(dqs, mesh, morph_weights, positions, normals),
-            (true, false) => four::<true, true>(dqs, mesh, morph_weights, positions, normals),
+            (false, true) => fast::<false, false>(dqs, mesh, morph_weights, positions, normals),
+            (false, false) => fast::<false, true>(dqs, mesh, morph_weights, positions, normals),
+            (true, true) => fast::<true, false>(dqs, mesh, morph_weights, positions, normals),
+            (true, false) => fast::<true, true>(dqs, mesh, morph_weights, positions, normals),
         };
     }
     let k = Dual::<false> { dqs, stretch };
     run(&k, done, mesh, morph_weights, positions, normals, tangents);
 }
 
-/// `u × v` on lanes.
-#[inline(always)]
-fn cross_lanes(u: [Vec4; 3], v: [Vec4; 3]) -> [Vec4; 3] {
-    [
-        u[1] * v[2] - u[2] * v[1],
-        u[2] * v[0] - u[0] * v[2],
-        u[0] * v[1] - u[1] * v[0],
-    ]
-}
-
-/// `r v r*` on lanes, `r = (u, w)` a unit quaternion: `v + w t + u × t` with `t = 2 u × v`.
-#[inline(always)]
-fn rotate_lanes(u: [Vec4; 3], w: Vec4, v: [Vec4; 3]) -> [Vec4; 3] {
-    let t = cross_lanes(u, v).map(|x| x * 2.0);
-    let c = cross_lanes(u, t);
-    [0, 1, 2].map(|i| v[i] + w * t[i] + c[i])
-}
-
 /// The rigid fast path for 4 influences, positions and (when `N`) normals, four vertices at a
 /// time: each vertex blends its joints' dual quaternions (SIMD across the 4 components), one
 /// transpose per part puts four vertices in the lanes, then normalisation, translation and
 /// rotation run once for four. Returns the number of vertices done (a multiple of 4).
-#[inline(never)]
+#[inline(always)]
 fn four<const M: bool, const N: bool>(
     dqs: &[DualQuat],
     mesh: &SkinnedMesh,
@@ -156,40 +141,77 @@ fn four<const M: bool, const N: bool>(
                 &weights[16 * c + 4 * i..][..4],
             );
             let q = [0, 1, 2, 3].map(|k| &dqs[j[k] as usize]);
-            let r0 = Vec4::from(q[0].real);
-            let s = [1, 2, 3].map(|k| w[k].copysign(r0.dot(Vec4::from(q[k].real))));
-            r[i] = (r0 * w[0] + Vec4::from(q[1].real) * s[0])
-                + (Vec4::from(q[2].real) * s[1] + Vec4::from(q[3].real) * s[2]);
-            d[i] = (Vec4::from(q[0].dual) * w[0] + Vec4::from(q[1].dual) * s[0])
-                + (Vec4::from(q[2].dual) * s[1] + Vec4::from(q[3].dual) * s[2]);
+            let real = q.map(|q| Vec4::from(q.real));
+            let s = signed_weights(real, w);
+            r[i] = (real[0] * s.x + real[1] * s.y) + (real[2] * s.z + real[3] * s.w);
+            d[i] = (Vec4::from(q[0].dual) * s.x + Vec4::from(q[1].dual) * s.y)
+                + (Vec4::from(q[2].dual) * s.z + Vec4::from(q[3].dual) * s.w);
         }
         let rl = Mat4::from_cols(r[0], r[1], r[2], r[3]).transpose();
         let dl = Mat4::from_cols(d[0], d[1], d[2], d[3]).transpose();
         let (rx, ry, rz, rw) = (rl.x_axis, rl.y_axis, rl.z_axis, rl.w_axis);
-        let inv = Vec4::ONE / (rx * rx + ry * ry + rz * rz + rw * rw).sqrt();
-        let (u, w) = ([rx * inv, ry * inv, rz * inv], rw * inv);
-        let (du, dw) = (
-            [dl.x_axis * inv, dl.y_axis * inv, dl.z_axis * inv],
-            dl.w_axis * inv,
-        );
-        // t = 2 (w du - dw u + u × du)
+        // No normalisation: with s = 2 / |r|², t = s (w du - dw u + u × du) and the rotation
+        // takes s too.
+        let s = Vec4::splat(2.0) / (rx * rx + ry * ry + rz * rz + rw * rw);
+        let (u, w) = ([rx, ry, rz], rw);
+        let (du, dw) = ([dl.x_axis, dl.y_axis, dl.z_axis], dl.w_axis);
         let ud = cross_lanes(u, du);
-        let t = [0, 1, 2].map(|i| (du[i] * w - u[i] * dw + ud[i]) * 2.0);
+        let t = [0, 1, 2].map(|i| (du[i] * w - u[i] * dw + ud[i]) * s);
         let v = 4 * c;
-        let p = lanes([0, 1, 2, 3].map(|i| position(mesh, M, mw, v + i)));
-        let p = rotate_lanes(u, w, p);
-        unlanes(
+        let p = if M {
+            lanes([0, 1, 2, 3].map(|i| position(mesh, M, mw, v + i)))
+        } else {
+            load_lanes(&mesh.positions[v..])
+        };
+        let p = rotate_lanes(u, w, s, p);
+        store_lanes(
             p[0] + t[0],
             p[1] + t[1],
             p[2] + t[2],
             &mut positions[v..v + 4],
         );
         if N {
-            let n = lanes([0, 1, 2, 3].map(|i| normal(mesh, M, mw, v + i)));
-            let [x, y, z] = rotate_lanes(u, w, n);
-            let [x, y, z] = normalize_lanes(x, y, z);
-            unlanes(x, y, z, &mut normals[v..v + 4]);
+            let n = if M {
+                lanes([0, 1, 2, 3].map(|i| normal(mesh, M, mw, v + i)))
+            } else {
+                load_lanes(&mesh.normals[v..])
+            };
+            // A rotation keeps lengths: normalise the input, off the critical path.
+            let n = normalize_lanes(n[0], n[1], n[2]);
+            let [x, y, z] = rotate_lanes(u, w, s, n);
+            store_lanes(x, y, z, &mut normals[v..v + 4]);
         }
     }
     4 * chunks
+}
+
+/// [`four`] in an AVX2 + FMA build where the CPU has them (checked at run time, cached by
+/// `std`): the same code, VEX-encoded (three-operand, fewer register copies).
+#[inline(never)]
+fn fast<const M: bool, const N: bool>(
+    palette: &[DualQuat],
+    mesh: &SkinnedMesh,
+    mw: &[Real],
+    positions: &mut [Vec3],
+    normals: &mut [Vec3],
+) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn avx2<const M: bool, const N: bool>(
+            palette: &[DualQuat],
+            mesh: &SkinnedMesh,
+            mw: &[Real],
+            positions: &mut [Vec3],
+            normals: &mut [Vec3],
+        ) -> usize {
+            four::<M, N>(palette, mesh, mw, positions, normals)
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU supports AVX2 and FMA, checked just above.
+            return unsafe { avx2::<M, N>(palette, mesh, mw, positions, normals) };
+        }
+    }
+    four::<M, N>(palette, mesh, mw, positions, normals)
 }

@@ -6,7 +6,9 @@
 //! with `A` itself.
 
 use super::super::prelude::*;
-use super::kernel::{lanes, normal, normalize_lanes, position, run, unlanes, Kernel};
+use super::kernel::{
+    lanes, load_lanes, normal, normalize_lanes, position, run, store_lanes, Kernel,
+};
 use super::{Palette, SkinnedMesh};
 use glam::Vec4Swizzles;
 
@@ -88,16 +90,16 @@ pub(super) fn skin_linear(
         let morph = morph_weights.iter().any(|&w| w != 0.0);
         done = match (morph, normals.is_empty()) {
             (false, true) => {
-                four::<false, false>(&palette.rows, mesh, morph_weights, positions, normals)
+                fast::<false, false>(&palette.rows, mesh, morph_weights, positions, normals)
             }
             (false, false) => {
-                four::<false, true>(&palette.rows, mesh, morph_weights, positions, normals)
+                fast::<false, true>(&palette.rows, mesh, morph_weights, positions, normals)
             }
             (true, true) => {
-                four::<true, false>(&palette.rows, mesh, morph_weights, positions, normals)
+                fast::<true, false>(&palette.rows, mesh, morph_weights, positions, normals)
             }
             (true, false) => {
-                four::<true, true>(&palette.rows, mesh, morph_weights, positions, normals)
+                fast::<true, true>(&palette.rows, mesh, morph_weights, positions, normals)
             }
         };
     }
@@ -110,7 +112,7 @@ pub(super) fn skin_linear(
 /// row); one transpose per row then puts the four vertices in the lanes of each entry, so that
 /// the transform, the cofactors and the normalisation run once for four vertices. Returns the
 /// number of vertices done (a multiple of 4).
-#[inline(never)]
+#[inline(always)]
 fn four<const M: bool, const N: bool>(
     rows: &[[Vec4; 3]],
     mesh: &SkinnedMesh,
@@ -143,11 +145,19 @@ fn four<const M: bool, const N: bool>(
         // a[row]: columns = the lanes of (a_row0, a_row1, a_row2, t_row).
         let a = [0, 1, 2].map(|k| Mat4::from_cols(r[0][k], r[1][k], r[2][k], r[3][k]).transpose());
         let v = 4 * c;
-        let [px, py, pz] = lanes([0, 1, 2, 3].map(|i| position(mesh, M, mw, v + i)));
+        let [px, py, pz] = if M {
+            lanes([0, 1, 2, 3].map(|i| position(mesh, M, mw, v + i)))
+        } else {
+            load_lanes(&mesh.positions[v..])
+        };
         let row = |m: &Mat4| m.x_axis * px + m.y_axis * py + m.z_axis * pz + m.w_axis;
-        unlanes(row(&a[0]), row(&a[1]), row(&a[2]), &mut positions[v..v + 4]);
+        store_lanes(row(&a[0]), row(&a[1]), row(&a[2]), &mut positions[v..v + 4]);
         if N {
-            let [nx, ny, nz] = lanes([0, 1, 2, 3].map(|i| normal(mesh, M, mw, v + i)));
+            let [nx, ny, nz] = if M {
+                lanes([0, 1, 2, 3].map(|i| normal(mesh, M, mw, v + i)))
+            } else {
+                load_lanes(&mesh.normals[v..])
+            };
             let (a00, a01, a02) = (a[0].x_axis, a[0].y_axis, a[0].z_axis);
             let (a10, a11, a12) = (a[1].x_axis, a[1].y_axis, a[1].z_axis);
             let (a20, a21, a22) = (a[2].x_axis, a[2].y_axis, a[2].z_axis);
@@ -162,8 +172,39 @@ fn four<const M: bool, const N: bool>(
                 + (a02 * a10 - a00 * a12) * ny
                 + (a00 * a11 - a01 * a10) * nz;
             let [x, y, z] = normalize_lanes(x, y, z);
-            unlanes(x, y, z, &mut normals[v..v + 4]);
+            store_lanes(x, y, z, &mut normals[v..v + 4]);
         }
     }
     4 * chunks
+}
+
+/// [`four`] in an AVX2 + FMA build where the CPU has them (checked at run time, cached by
+/// `std`): the same code, VEX-encoded (three-operand, fewer register copies).
+#[inline(never)]
+fn fast<const M: bool, const N: bool>(
+    palette: &[[Vec4; 3]],
+    mesh: &SkinnedMesh,
+    mw: &[Real],
+    positions: &mut [Vec3],
+    normals: &mut [Vec3],
+) -> usize {
+    #[cfg(target_arch = "x86_64")]
+    {
+        #[target_feature(enable = "avx2,fma")]
+        unsafe fn avx2<const M: bool, const N: bool>(
+            palette: &[[Vec4; 3]],
+            mesh: &SkinnedMesh,
+            mw: &[Real],
+            positions: &mut [Vec3],
+            normals: &mut [Vec3],
+        ) -> usize {
+            four::<M, N>(palette, mesh, mw, positions, normals)
+        }
+        if std::arch::is_x86_feature_detected!("avx2") && std::arch::is_x86_feature_detected!("fma")
+        {
+            // SAFETY: the CPU supports AVX2 and FMA, checked just above.
+            return unsafe { avx2::<M, N>(palette, mesh, mw, positions, normals) };
+        }
+    }
+    four::<M, N>(palette, mesh, mw, positions, normals)
 }
