@@ -7,7 +7,10 @@
 //!
 //! One thread: [`SkinnedMesh::skin`], timed as the thread's CPU time (`CLOCK_THREAD_CPUTIME_ID`;
 //! `MAREY_BENCH_WALL=1` for wall time). Two threads: [`skin_frames`] over 8 frames (2 for the
-//! large mesh) on a 2-thread rayon pool, wall time, per vertex and frame.
+//! large mesh) on a 2-thread rayon pool, per vertex and frame, timed as the **process's** CPU
+//! time (both threads together, `CLOCK_PROCESS_CPUTIME_ID`) so that a loaded machine's waiting
+//! does not count: the wall time on an idle machine is about half of it; `MAREY_BENCH_WALL=1`
+//! measures wall time instead.
 //!
 //! `cor` on the large mesh uses given centres (halfway to the origin) instead of precomputed
 //! ones: its random weights would make the precomputation slow, and the per-vertex cost does not
@@ -21,9 +24,10 @@ use marey::f32::{Mat4, Quat, Vec3};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-/// Nanoseconds this thread has run on a CPU (`CLOCK_THREAD_CPUTIME_ID`), on Linux.
+/// Nanoseconds this thread (`CLOCK_THREAD_CPUTIME_ID`, 3) or the whole process (all threads,
+/// `CLOCK_PROCESS_CPUTIME_ID`, 2) has run on a CPU, on Linux.
 #[cfg(target_os = "linux")]
-fn cpu_ns() -> Option<u64> {
+fn clock_ns(clock: i32) -> Option<u64> {
     #[repr(C)]
     struct Timespec {
         sec: i64,
@@ -32,31 +36,35 @@ fn cpu_ns() -> Option<u64> {
     extern "C" {
         fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
     }
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
     if std::env::var_os("MAREY_BENCH_WALL").is_some() {
         return None;
     }
     let mut ts = Timespec { sec: 0, nsec: 0 };
     // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux) into `ts`.
-    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    let rc = unsafe { clock_gettime(clock, &mut ts) };
     (rc == 0).then(|| ts.sec as u64 * 1_000_000_000 + ts.nsec as u64)
 }
 
 #[cfg(not(target_os = "linux"))]
-fn cpu_ns() -> Option<u64> {
+fn clock_ns(_: i32) -> Option<u64> {
     None
 }
 
-/// Runs `f` `iters` times and returns the thread's CPU time (or wall time) for all of them.
-fn timed(iters: u64, mut f: impl FnMut()) -> Duration {
-    let (c0, w0) = (cpu_ns(), Instant::now());
+/// Runs `f` `iters` times and returns the CPU time of `clock` (or wall time) for all of them.
+fn timed_on(clock: i32, iters: u64, mut f: impl FnMut()) -> Duration {
+    let (c0, w0) = (clock_ns(clock), Instant::now());
     for _ in 0..iters {
         f();
     }
-    match (c0, cpu_ns()) {
+    match (c0, clock_ns(clock)) {
         (Some(a), Some(b)) => Duration::from_nanos(b - a),
         _ => w0.elapsed(),
     }
+}
+
+/// The benchmark thread's CPU time.
+fn timed(iters: u64, f: impl FnMut()) -> Duration {
+    timed_on(3, iters, f)
 }
 
 /// A small deterministic generator (xorshift).
@@ -192,11 +200,14 @@ fn bench(c: &mut Criterion) {
         }
         for (name, method) in METHODS {
             group.bench_function(BenchmarkId::new(format!("{name}/2t"), label), |b| {
-                b.iter(|| {
-                    pool.install(|| {
-                        skin_frames(&m, method, &all, &[], &mut fpos, &mut fnrm, &mut []).unwrap()
-                    });
-                    black_box(&fpos);
+                b.iter_custom(|iters| {
+                    timed_on(2, iters, || {
+                        pool.install(|| {
+                            skin_frames(&m, method, &all, &[], &mut fpos, &mut fnrm, &mut [])
+                                .unwrap()
+                        });
+                        black_box(&fpos);
+                    })
                 })
             });
         }

@@ -3,11 +3,12 @@
 //! with `sᵢ = ±1` chosen so that every `r̂ᵢ` lies in the hemisphere of the vertex's first (largest)
 //! influence (antipodality: `q` and `-q` are one transform, but blend differently).
 //!
-//! **Scale and shear**: two-phase skinning (Kavan et al. 2008 §4.2). Each skinning matrix is
-//! split as `Mᵢ = [Rᵢ | tᵢ] [Sᵢ | 0]` (see [`polar`](super::polar)): `Rᵢ` the closest rotation,
-//! `Sᵢ = Rᵢᵀ Aᵢ` the stretch (scale and shear, in bind space). A vertex first moves by the
-//! linearly blended stretch `S = Σ wᵢ Sᵢ`, then by the blended dual quaternion of the rigid
-//! parts: `v' = q (S v)`, normals `q (cof(S) n)`, tangents `q (S t)`. When every `Sᵢ` is the
+//! **Scale and shear**: two-phase skinning (Kavan et al. 2008). Each skinning matrix is split
+//! as `Mᵢ = [Rᵢ | tᵢ] [Sᵢ | 0]`: `Rᵢ` the closest rotation to its 3 x 3 part `Aᵢ` (by the robust
+//! extraction of Müller, Bender, Chentanez and Macklin, MIG 2016, which returns a rotation also
+//! for singular or mirroring matrices), `Sᵢ = Rᵢᵀ Aᵢ` exactly, the stretch (scale and shear, in
+//! bind space). A vertex first moves by the linearly blended stretch `S = Σ wᵢ Sᵢ`, then by the
+//! blended dual quaternion of the rigid parts: `v' = q (S v)`, normals `q (cof(S) n)`, tangents `q (S t)`. When every `Sᵢ` is the
 //! identity (rigid skeletons, the usual case) the palette skips the first phase.
 
 use super::super::prelude::*;
