@@ -15,10 +15,8 @@
 //! tangents `R(q) S t`. With no stretch this is the paper's formula; with one joint it is `Mᵢ v`.
 
 use super::super::prelude::*;
-use super::kernel::{
-    lanes, load_lanes, normal, normalize_lanes, position, rotate_lanes, run, signed_weights,
-    store_lanes, Kernel,
-};
+use super::kernel::{normal, position, run, Kernel};
+use super::lanes::{lanes, load_lanes, normalize_lanes, rotate_lanes, signed_weights, store_lanes};
 use super::lbs::{blend_columns, cross, Columns};
 use super::{DualQuat, Palette, SkinnedMesh};
 

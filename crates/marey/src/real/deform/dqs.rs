@@ -12,9 +12,9 @@
 //! identity (rigid skeletons, the usual case) the palette skips the first phase.
 
 use super::super::prelude::*;
-use super::kernel::{
-    cross_lanes, lanes, load_lanes, normal, normalize_lanes, position, rotate_lanes, run,
-    signed_weights, store_lanes, Kernel,
+use super::kernel::{normal, position, run, Kernel};
+use super::lanes::{
+    cross_lanes, lanes, load_lanes, normalize_lanes, rotate_lanes, signed_weights, store_lanes,
 };
 use super::lbs::cross;
 use super::{DualQuat, Palette, SkinnedMesh};

@@ -6,9 +6,8 @@
 //! with `A` itself.
 
 use super::super::prelude::*;
-use super::kernel::{
-    lanes, load_lanes, normal, normalize_lanes, position, run, store_lanes, Kernel,
-};
+use super::kernel::{normal, position, run, Kernel};
+use super::lanes::{lanes, load_lanes, normalize_lanes, store_lanes};
 use super::{Palette, SkinnedMesh};
 use glam::Vec4Swizzles;
 
