@@ -17,6 +17,7 @@ pub mod complex;
 pub mod curve;
 pub mod euler;
 pub mod fastmath;
+pub mod ik;
 pub mod interp;
 pub mod matrix;
 pub mod mean;
