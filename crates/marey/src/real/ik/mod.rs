@@ -47,7 +47,7 @@
 //! let target = Target::position(Vec3::new(1.5, 1.5, 0.0));
 //! let mut ws = Workspace::default();
 //! let mut out = [Quat::IDENTITY; 4];
-//! let options = IkOptions { solver: Solver::Ccd, ..IkOptions::default() };
+//! let options = IkOptions { solver: Solver::Dls, ..IkOptions::default() };
 //! let result = solve(&skeleton, &chain, skeleton.rest_pose(), Mat4::IDENTITY, &target,
 //!                    &options, &mut ws, &mut out).unwrap();
 //! assert!(result.reached && result.error < 1e-4);
@@ -60,9 +60,9 @@ pub mod bench;
 pub mod ccd;
 pub mod chain;
 // pub mod fabrik;
-// pub mod jacobian;
+pub mod jacobian;
 pub mod limits;
-// pub mod linalg;
+pub mod linalg;
 // pub mod multi;
 pub mod options;
 pub mod solve;

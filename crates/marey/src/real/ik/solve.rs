@@ -4,7 +4,7 @@
 use super::super::anim::{Skeleton, Transform};
 use super::super::prelude::*;
 use super::bench::SplitMix64;
-use super::{ccd, Chain, IkOptions, IkResult, Solver, Target, Workspace};
+use super::{ccd, jacobian, Chain, IkOptions, IkResult, Solver, Target, Workspace};
 
 /// Solves one chain for one target: writes the new local rotation of every chain joint (root
 /// first) to `out`. `pose` is the local pose of the whole skeleton (the chain's rotations in it
@@ -28,7 +28,7 @@ pub fn solve(
     out: &mut [Quat],
 ) -> Result<IkResult> {
     options.check()?;
-    if options.solver != Solver::Ccd {
+    if options.solver == Solver::Fabrik {
         // Transitional: the other solvers land in the next commits.
         return Err(Error::InvalidArgument {
             what: "solver",
@@ -66,7 +66,8 @@ pub(crate) fn attempts(ws: &mut Workspace, options: &IkOptions, solver: Solver) 
         }
         total += match solver {
             Solver::Ccd => ccd::run(ws, options),
-            _ => ccd::run(ws, options),
+            Solver::Fabrik => ccd::run(ws, options),
+            _ => jacobian::run(ws, options, solver),
         };
         ws.fk();
         let cost = ws.cost();

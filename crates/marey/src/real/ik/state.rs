@@ -39,6 +39,7 @@ pub struct Workspace {
     pub(crate) moves: Vec<bool>,
     pub(crate) initial: Vec<Quat>,
     pub(crate) best: Vec<Quat>,
+    pub(crate) scratch: super::jacobian::Scratch,
     ancestors: Vec<usize>,
 }
 
