@@ -36,77 +36,108 @@ pub(crate) fn arc(a: Vec3, b: Vec3, tiny: Real) -> Option<Quat> {
     Some(Quat::from_rotation_arc(a / la, b / lb))
 }
 
+/// What one joint should do: bring the point `p` to `g` (weight `wp`) and/or turn the rotation
+/// `q` to `g` (weight `wr`), all in model space.
+#[derive(Clone, Copy)]
+pub(crate) struct Goal {
+    pub position: Option<(Vec3, Vec3)>,
+    pub rotation: Option<(Quat, Quat)>,
+    pub wp: Real,
+    pub wr: Real,
+    pub tiny: Real,
+    /// For a hinge: the model-space angle about its axis to turn by, overriding `position` (FABRIK
+    /// computes it from several points).
+    pub hinge_angle: Option<Real>,
+}
+
+/// Turns state joint `k` toward `goal` within its limit; returns the model-space rotation the
+/// step applied (about the joint's position) so that the caller can move what hangs below.
+pub(crate) fn turn_joint(ws: &mut Workspace, k: usize, goal: &Goal) -> Quat {
+    let pre = ws.pre_rotation(k);
+    let pk = ws.world[k].w_axis.truncate();
+    let r = ws.local[k].rotation;
+    let reference = ws.reference[k];
+    let (wp, wr) = (goal.wp, goal.wr);
+    match ws.limits[k] {
+        JointLimit::Hinge { axis, min, max } => {
+            let sign = if pre.determinant() < 0.0 { -1.0 } else { 1.0 };
+            let w = (pre * (reference * axis)).normalize_or_zero();
+            let pos = goal.hinge_angle.or_else(|| {
+                goal.position
+                    .and_then(|(p, g)| plane_angle(w, p - pk, g - pk, goal.tiny))
+            });
+            let rot = goal
+                .rotation
+                .map(|(q, g)| twist_angle(g * q.conjugate(), w));
+            let step = match (pos, rot) {
+                (Some(a), Some(b)) => (wp * a + wr * b) / (wp + wr),
+                (Some(a), None) => a,
+                (None, Some(b)) => b,
+                (None, None) => return Quat::IDENTITY,
+            };
+            let current = twist_angle(reference.conjugate() * r, axis);
+            let new = clamp_circular(current + sign * step, min, max);
+            ws.local[k].rotation = reference * Quat::from_axis_angle(axis, new);
+            Quat::from_axis_angle(w, sign * wrap_angle(new - current))
+        }
+        _ => {
+            let pos = goal
+                .position
+                .and_then(|(p, g)| arc(p - pk, g - pk, goal.tiny));
+            let rot = goal.rotation.map(|(q, g)| {
+                let d = g * q.conjugate();
+                if d.w < 0.0 {
+                    -d
+                } else {
+                    d
+                }
+            });
+            let world = match (pos, rot) {
+                (Some(a), Some(b)) => a.slerp(b, wr / (wp + wr)),
+                (Some(a), None) => a,
+                (None, Some(b)) => b,
+                (None, None) => return Quat::IDENTITY,
+            };
+            let frame = rotation_of(&pre);
+            let local = frame.conjugate() * world * frame;
+            let new = ws.project(k, local * r);
+            ws.local[k].rotation = new;
+            (frame * (new * r.conjugate()) * frame.conjugate()).normalize()
+        }
+    }
+}
+
 /// One sweep for effector `e`: turns the joints from the effector's joint up to the state root.
-/// Returns nothing; the model matrices are stale afterwards (call `fk`).
+/// The model matrices are stale afterwards (call `fk`).
 pub(crate) fn sweep(ws: &mut Workspace, e: usize) {
     let (mut p, mut q) = ws.effector_pose(e);
     let eff = ws.effectors[e];
     let t = eff.target;
-    let tiny = eff.length * 1e-9;
-    let (wp, wr) = (
-        if t.position.is_some() {
-            t.position_weight
-        } else {
-            0.0
-        },
-        if t.rotation.is_some() {
-            t.rotation_weight
-        } else {
-            0.0
-        },
-    );
+    let wp = if t.position.is_some() {
+        t.position_weight
+    } else {
+        0.0
+    };
+    let wr = if t.rotation.is_some() {
+        t.rotation_weight
+    } else {
+        0.0
+    };
     if wp + wr == 0.0 {
         return;
     }
     let mut k = eff.joint;
     while k != OUTSIDE {
-        let pre = ws.pre_rotation(k);
-        let pk = ws.world[k].w_axis.truncate();
-        let r = ws.local[k].rotation;
-        let reference = ws.reference[k];
-        // Applied world rotation of this step.
-        let turn = match ws.limits[k] {
-            JointLimit::Hinge { axis, min, max } => {
-                let sign = if pre.determinant() < 0.0 { -1.0 } else { 1.0 };
-                let w = (pre * (reference * axis)).normalize_or_zero();
-                let pos = t
-                    .position
-                    .and_then(|g| plane_angle(w, p - pk, g - pk, tiny));
-                let rot = t.rotation.map(|g| twist_angle(g * q.conjugate(), w));
-                let step = match (pos, rot) {
-                    (Some(a), Some(b)) => (wp * a + wr * b) / (wp + wr),
-                    (Some(a), None) => a,
-                    (None, Some(b)) => b,
-                    (None, None) => 0.0,
-                };
-                let current = twist_angle(reference.conjugate() * r, axis);
-                let new = clamp_circular(current + sign * step, min, max);
-                ws.local[k].rotation = reference * Quat::from_axis_angle(axis, new);
-                Quat::from_axis_angle(w, sign * wrap_angle(new - current))
-            }
-            _ => {
-                let pos = t.position.and_then(|g| arc(p - pk, g - pk, tiny));
-                let rot = t.rotation.map(|g| {
-                    let d = g * q.conjugate();
-                    if d.w < 0.0 {
-                        -d
-                    } else {
-                        d
-                    }
-                });
-                let world = match (pos, rot) {
-                    (Some(a), Some(b)) => a.slerp(b, wr / (wp + wr)),
-                    (Some(a), None) => a,
-                    (None, Some(b)) => b,
-                    (None, None) => Quat::IDENTITY,
-                };
-                let frame = rotation_of(&pre);
-                let local = frame.conjugate() * world * frame;
-                let new = ws.project(k, local * r);
-                ws.local[k].rotation = new;
-                (frame * (new * r.conjugate()) * frame.conjugate()).normalize()
-            }
+        let goal = Goal {
+            position: t.position.filter(|_| wp > 0.0).map(|g| (p, g)),
+            rotation: t.rotation.filter(|_| wr > 0.0).map(|g| (q, g)),
+            wp,
+            wr,
+            tiny: eff.length * 1e-9,
+            hinge_angle: None,
         };
+        let pk = ws.world[k].w_axis.truncate();
+        let turn = turn_joint(ws, k, &goal);
         p = pk + turn * (p - pk);
         q = (turn * q).normalize();
         k = ws.parent[k];

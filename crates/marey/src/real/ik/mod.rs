@@ -59,7 +59,7 @@
 pub mod bench;
 pub mod ccd;
 pub mod chain;
-// pub mod fabrik;
+pub mod fabrik;
 pub mod jacobian;
 pub mod limits;
 pub mod linalg;

@@ -4,7 +4,7 @@
 use super::super::anim::{Skeleton, Transform};
 use super::super::prelude::*;
 use super::bench::SplitMix64;
-use super::{ccd, jacobian, Chain, IkOptions, IkResult, Solver, Target, Workspace};
+use super::{ccd, fabrik, jacobian, Chain, IkOptions, IkResult, Solver, Target, Workspace};
 
 /// Solves one chain for one target: writes the new local rotation of every chain joint (root
 /// first) to `out`. `pose` is the local pose of the whole skeleton (the chain's rotations in it
@@ -28,13 +28,6 @@ pub fn solve(
     out: &mut [Quat],
 ) -> Result<IkResult> {
     options.check()?;
-    if options.solver == Solver::Fabrik {
-        // Transitional: the other solvers land in the next commits.
-        return Err(Error::InvalidArgument {
-            what: "solver",
-            message: format!("{} is not implemented yet", options.solver.name()),
-        });
-    }
     check_len("out", out.len(), chain.len(), false)?;
     check_finite("root", &root.to_cols_array())?;
     workspace.load(skeleton, &[(chain, target.normalized(), 1.0)], pose, root)?;
@@ -66,7 +59,7 @@ pub(crate) fn attempts(ws: &mut Workspace, options: &IkOptions, solver: Solver) 
         }
         total += match solver {
             Solver::Ccd => ccd::run(ws, options),
-            Solver::Fabrik => ccd::run(ws, options),
+            Solver::Fabrik => fabrik::run(ws, options),
             _ => jacobian::run(ws, options, solver),
         };
         ws.fk();

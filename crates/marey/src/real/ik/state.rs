@@ -39,6 +39,9 @@ pub struct Workspace {
     pub(crate) moves: Vec<bool>,
     pub(crate) initial: Vec<Quat>,
     pub(crate) best: Vec<Quat>,
+    pub(crate) points: Vec<Vec3>,
+    pub(crate) points_from_fk: Vec<Vec3>,
+    pub(crate) fk_points: Vec<Vec3>,
     pub(crate) scratch: super::jacobian::Scratch,
     ancestors: Vec<usize>,
 }
