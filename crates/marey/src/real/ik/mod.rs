@@ -54,7 +54,7 @@
 //! assert_eq!(chain.violation(&out).unwrap(), 0.0);
 //! ```
 
-// pub mod aim;
+pub mod aim;
 // pub mod bake;
 pub mod bench;
 pub mod ccd;
@@ -69,7 +69,7 @@ pub mod solve;
 pub mod state;
 pub mod two_bone;
 
-// pub use aim::{AimIk, AimResult};
+pub use aim::{AimIk, AimResult};
 // pub use bake::{bake, BakeGoal, BakeOptions};
 pub use bench::{bench_axis, bench_chain, bench_targets, SplitMix64};
 pub use chain::Chain;
