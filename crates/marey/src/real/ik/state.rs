@@ -43,6 +43,7 @@ pub struct Workspace {
     pub(crate) points_from_fk: Vec<Vec3>,
     pub(crate) fk_points: Vec<Vec3>,
     pub(crate) scratch: super::jacobian::Scratch,
+    pub(crate) rotations: Vec<Quat>,
     ancestors: Vec<usize>,
 }
 
