@@ -88,9 +88,9 @@ fn jacobian_solvers_reach_two_hands_jointly() {
         for _ in 0..50 {
             // A random pose within the limits gives jointly reachable targets.
             let mut pose = s.rest_pose().to_vec();
-            for j in 0..s.num_joints() {
+            for (j, t) in pose.iter_mut().enumerate() {
                 let limit = if j < 3 { cone() } else { JointLimit::Free };
-                pose[j].rotation = limit.sample([rng.unit(), rng.unit(), rng.unit()]);
+                t.rotation = limit.sample([rng.unit(), rng.unit(), rng.unit()]);
             }
             let p = positions(&s, &pose);
             let effectors = [
