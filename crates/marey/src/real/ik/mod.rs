@@ -55,7 +55,7 @@
 //! ```
 
 pub mod aim;
-// pub mod bake;
+pub mod bake;
 pub mod bench;
 pub mod ccd;
 pub mod chain;
@@ -70,7 +70,7 @@ pub mod state;
 pub mod two_bone;
 
 pub use aim::{AimIk, AimResult};
-// pub use bake::{bake, BakeGoal, BakeOptions};
+pub use bake::{bake, BakeGoal, BakeOptions, Baked};
 pub use bench::{bench_axis, bench_chain, bench_targets, SplitMix64};
 pub use chain::Chain;
 pub use limits::{angle_between, JointLimit};

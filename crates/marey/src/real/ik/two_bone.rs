@@ -34,7 +34,9 @@ pub struct TwoBoneIk {
     /// axis. `Vec3::Y` by default.
     pub pole: Vec3,
     /// The axis the mid joint bends about, in its own frame (non-zero; normalised). `Vec3::Z` by
-    /// default.
+    /// default. As in ozz, the knee always ends bent positively about it, seen from the start
+    /// side: for a chain bent the right way, `cross(start - mid, end - mid)` (in the mid joint's
+    /// frame) is the axis; its opposite flips the knee.
     pub mid_axis: Vec3,
     /// Rotation (radians) of the whole chain about the start-to-target axis, after the pole.
     pub twist: Real,

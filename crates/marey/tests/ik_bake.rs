@@ -1,0 +1,261 @@
+//! IK over clips: foot planting and following a moving target, baked into a new clip.
+//!
+//! ```text
+//!   pelvis (0, 1, 0)  -- swings about z over the clip
+//!     hip
+//!      \  thigh 0.5
+//!      knee           bends about x
+//!       \  shin 0.5
+//!       ankle
+//! ```
+
+use marey::f64::anim::*;
+use marey::f64::ik::*;
+use marey::f64::{Mat4, Quat, Vec3};
+
+fn leg() -> (Skeleton, Clip, Chain) {
+    let mut raw = RawSkeleton::default();
+    raw.joints.push(
+        RawJoint::new("pelvis")
+            .with_translation(Vec3::Y)
+            .with_children(vec![1]),
+    );
+    raw.joints.push(RawJoint::new("hip").with_children(vec![2]));
+    raw.joints.push(
+        RawJoint::new("knee")
+            .with_translation(-0.5 * Vec3::Y)
+            .with_children(vec![3]),
+    );
+    raw.joints
+        .push(RawJoint::new("ankle").with_translation(-0.5 * Vec3::Y));
+    let (skeleton, _) = Skeleton::from_raw(&raw).unwrap();
+    let mut clip = RawClip {
+        name: "walk".into(),
+        ..RawClip::default()
+    };
+    clip.translations.push(RawTrack {
+        joint: 0,
+        interpolation: Interpolation::Linear,
+        times: vec![0.0, 1.0],
+        values: vec![Vec3::new(-0.05, 0.9, 0.0), Vec3::new(0.05, 0.9, 0.0)],
+    });
+    clip.rotations.push(RawTrack {
+        joint: 1,
+        interpolation: Interpolation::Linear,
+        times: vec![0.0, 1.0],
+        values: vec![Quat::from_rotation_x(-0.4), Quat::from_rotation_x(0.4)],
+    });
+    clip.rotations.push(RawTrack {
+        joint: 2,
+        interpolation: Interpolation::Linear,
+        times: vec![0.0, 1.0],
+        values: vec![Quat::from_rotation_x(0.6), Quat::from_rotation_x(0.6)],
+    });
+    let (clip, _) = Clip::from_raw(&clip, &skeleton).unwrap();
+    let knee = JointLimit::hinge(Vec3::X, 0.0, 2.5);
+    let chain = Chain::new(&skeleton, 1, 3)
+        .unwrap()
+        .with_limit(1, knee)
+        .unwrap();
+    (skeleton, clip, chain)
+}
+
+fn ankle_at(skeleton: &Skeleton, clip: &Clip, t: f64) -> Vec3 {
+    let mut pose = skeleton.rest_pose().to_vec();
+    clip.sample(t, skeleton.rest_pose(), &mut pose).unwrap();
+    let mut m = vec![Mat4::IDENTITY; skeleton.num_joints()];
+    local_to_model(skeleton, &pose, Mat4::IDENTITY, &mut m).unwrap();
+    m[3].w_axis.truncate()
+}
+
+#[test]
+fn foot_planting_keeps_the_ankle_still() {
+    let (skeleton, clip, chain) = leg();
+    // ozz's convention: the mid axis is cross(start - mid, end - mid) of a bent knee, here -x.
+    for two_bone in [
+        None,
+        Some(TwoBoneIk {
+            mid_axis: -Vec3::X,
+            pole: Vec3::Z,
+            ..TwoBoneIk::default()
+        }),
+    ] {
+        let goal = BakeGoal::Plant {
+            start: 0.3,
+            end: 0.7,
+            position: None,
+        };
+        let options = BakeOptions {
+            frame_rate: 20.0,
+            two_bone,
+            ..BakeOptions::default()
+        };
+        let baked = bake(&skeleton, &clip, &chain, &goal, &options).unwrap();
+        assert_eq!(baked.times.len(), 21);
+        let (out, _) = Clip::from_raw(&baked.clip, &skeleton).unwrap();
+        let planted = ankle_at(&skeleton, &clip, 0.3);
+        for (f, &t) in baked.times.iter().enumerate() {
+            let p = ankle_at(&skeleton, &out, t);
+            if (0.3..=0.7).contains(&t) {
+                assert!(
+                    (p - planted).length() < 1e-4,
+                    "{two_bone:?} frame {f}: {p} vs {planted} {:?}",
+                    baked.results[f]
+                );
+                assert!(baked.results[f].unwrap().reached);
+            } else {
+                assert!(
+                    (p - ankle_at(&skeleton, &clip, t)).length() < 1e-9,
+                    "frame {f} changed"
+                );
+                assert!(baked.results[f].is_none());
+            }
+            // The knee stays within its hinge.
+            let mut pose = skeleton.rest_pose().to_vec();
+            out.sample(t, skeleton.rest_pose(), &mut pose).unwrap();
+            let mut r = vec![Quat::IDENTITY; 3];
+            chain.rotations(&pose, &mut r).unwrap();
+            assert!(chain.violation(&r).unwrap() < 1e-6);
+        }
+    }
+}
+
+#[test]
+fn fade_and_weight_blend_with_the_clip() {
+    let (skeleton, clip, chain) = leg();
+    let goal = BakeGoal::Plant {
+        start: 0.4,
+        end: 0.6,
+        position: Some(Vec3::new(0.0, 0.05, 0.2)),
+    };
+    let options = BakeOptions {
+        frame_rate: 10.0,
+        fade: 0.2,
+        ..BakeOptions::default()
+    };
+    let baked = bake(&skeleton, &clip, &chain, &goal, &options).unwrap();
+    // 0.3 is inside the fade: partly corrected, not reached.
+    let f = baked
+        .times
+        .iter()
+        .position(|&t| (t - 0.3).abs() < 1e-9)
+        .unwrap();
+    assert!(baked.results[f].is_some() && !baked.results[f].unwrap().reached);
+    let half = BakeOptions {
+        weight: 0.5,
+        ..BakeOptions::default()
+    };
+    let baked = bake(&skeleton, &clip, &chain, &goal, &half).unwrap();
+    assert!(baked
+        .results
+        .iter()
+        .flatten()
+        .all(|r| !r.reached || r.error < 1e-9));
+}
+
+#[test]
+fn following_a_moving_target() {
+    let (skeleton, clip, chain) = leg();
+    let times = vec![0.0, 0.5, 1.0];
+    let targets = vec![
+        Vec3::new(-0.1, 0.2, 0.3),
+        Vec3::new(0.0, 0.3, 0.35),
+        Vec3::new(0.1, 0.2, 0.3),
+    ];
+    let goal = BakeGoal::Follow {
+        times: times.clone(),
+        targets: targets.clone(),
+    };
+    let options = BakeOptions {
+        frame_rate: 8.0,
+        ..BakeOptions::default()
+    };
+    let baked = bake(&skeleton, &clip, &chain, &goal, &options).unwrap();
+    let (out, _) = Clip::from_raw(&baked.clip, &skeleton).unwrap();
+    for (f, &t) in baked.times.iter().enumerate() {
+        let i = if t < 0.5 { 0 } else { 1 };
+        let s = (t - times[i]) / 0.5;
+        let want = targets[i].lerp(targets[(i + 1).min(2)], s.min(1.0));
+        let p = ankle_at(&skeleton, &out, t);
+        assert!((p - want).length() < 1e-4, "frame {f}: {p} vs {want}");
+    }
+}
+
+#[test]
+fn invalid_bakes() {
+    let (skeleton, clip, chain) = leg();
+    let plant = BakeGoal::Plant {
+        start: 0.0,
+        end: 1.0,
+        position: None,
+    };
+    let o = BakeOptions::default();
+    {
+        let bad = BakeOptions {
+            frame_rate: 0.0,
+            ..o
+        };
+        assert!(bake(&skeleton, &clip, &chain, &plant, &bad).is_err());
+    }
+    {
+        let bad = BakeOptions { weight: 1.5, ..o };
+        assert!(bake(&skeleton, &clip, &chain, &plant, &bad).is_err());
+    }
+    {
+        let bad = BakeOptions { fade: -1.0, ..o };
+        assert!(bake(&skeleton, &clip, &chain, &plant, &bad).is_err());
+    }
+    {
+        let goal = BakeGoal::Plant {
+            start: 1.0,
+            end: 0.0,
+            position: None,
+        };
+        assert!(bake(&skeleton, &clip, &chain, &goal, &o).is_err());
+    }
+    {
+        let goal = BakeGoal::Follow {
+            times: vec![0.0, 0.0],
+            targets: vec![Vec3::ZERO; 2],
+        };
+        assert!(matches!(
+            bake(&skeleton, &clip, &chain, &goal, &o),
+            Err(marey::Error::NotIncreasing { .. })
+        ));
+    }
+    {
+        let goal = BakeGoal::Follow {
+            times: vec![0.0],
+            targets: vec![],
+        };
+        assert!(matches!(
+            bake(&skeleton, &clip, &chain, &goal, &o),
+            Err(marey::Error::Length { .. })
+        ));
+    }
+    {
+        let goal = BakeGoal::Follow {
+            times: vec![],
+            targets: vec![],
+        };
+        assert!(bake(&skeleton, &clip, &chain, &goal, &o).is_err());
+    }
+    {
+        let goal = BakeGoal::Follow {
+            times: vec![0.0],
+            targets: vec![Vec3::NAN],
+        };
+        assert!(matches!(
+            bake(&skeleton, &clip, &chain, &goal, &o),
+            Err(marey::Error::NonFinite { .. })
+        ));
+    }
+    {
+        let short = Chain::new(&skeleton, 2, 3).unwrap();
+        let bad = BakeOptions {
+            two_bone: Some(TwoBoneIk::default()),
+            ..o
+        };
+        assert!(bake(&skeleton, &clip, &short, &plant, &bad).is_err());
+    }
+}
