@@ -110,9 +110,14 @@ pub(crate) fn turn_joint(ws: &mut Workspace, k: usize, goal: &Goal) -> Quat {
 /// One sweep for effector `e`: turns the joints from the effector's joint up to the state root.
 /// The model matrices are stale afterwards (call `fk`).
 pub(crate) fn sweep(ws: &mut Workspace, e: usize) {
-    let (mut p, mut q) = ws.effector_pose(e);
     let eff = ws.effectors[e];
     let t = eff.target;
+    let mut p = ws.effector_point(e);
+    let mut q = if t.rotation.is_some() {
+        ws.effector_pose(e).1
+    } else {
+        Quat::IDENTITY
+    };
     let wp = if t.position.is_some() {
         t.position_weight
     } else {

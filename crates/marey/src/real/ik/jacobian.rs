@@ -94,15 +94,16 @@ fn residual(ws: &mut Workspace) -> Real {
     let mut sum = 0.0;
     for b in 0..ws.scratch.blocks.len() {
         let (e, rot, scale) = ws.scratch.blocks[b];
-        let (p, q) = ws.effector_pose(e);
         let t = ws.effectors[e].target;
         let r = if rot {
+            let (_, q) = ws.effector_pose(e);
             let mut d = t.rotation.unwrap_or(Quat::IDENTITY) * q.conjugate();
             if d.w < 0.0 {
                 d = -d;
             }
             d.to_scaled_axis() * scale
         } else {
+            let p = ws.effector_point(e);
             (t.position.unwrap_or(p) - p) * scale
         };
         ws.scratch.res[3 * b..3 * b + 3].copy_from_slice(&r.to_array());
@@ -117,7 +118,7 @@ fn jacobian(ws: &mut Workspace) {
     let nj = ws.joints.len();
     for b in 0..ws.scratch.blocks.len() {
         let (e, rot, scale) = ws.scratch.blocks[b];
-        let (p, _) = ws.effector_pose(e);
+        let p = ws.effector_point(e);
         for j in 0..n {
             let c = ws.scratch.cols[j];
             let col = if ws.moves[e * nj + c.joint] {

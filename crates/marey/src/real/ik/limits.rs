@@ -59,6 +59,9 @@ pub enum JointLimit {
 /// Wraps an angle to `(-π, π]`.
 #[inline]
 pub(crate) fn wrap_angle(a: Real) -> Real {
+    if a <= consts::PI && a > -consts::PI {
+        return a;
+    }
     let two_pi = 2.0 * consts::PI;
     let mut a = a % two_pi;
     if a > consts::PI {

@@ -268,16 +268,25 @@ impl Workspace {
         )
     }
 
+    /// The model-space position of effector `e`.
+    #[inline]
+    pub(crate) fn effector_point(&self, e: usize) -> Vec3 {
+        let eff = &self.effectors[e];
+        self.world[eff.joint].transform_point3(eff.target.offset)
+    }
+
     /// Position error (model units) and rotation error (radians) of effector `e`; 0 for a
     /// component the target leaves free.
     #[inline]
     pub(crate) fn errors(&self, e: usize) -> (Real, Real) {
-        let (p, q) = self.effector_pose(e);
         let t = &self.effectors[e].target;
-        let pe = t.position.map_or(0.0, |g| (g - p).length());
-        let re = t
-            .rotation
-            .map_or(0.0, |g| super::limits::angle_between(g, q));
+        let pe = t
+            .position
+            .map_or(0.0, |g| (g - self.effector_point(e)).length());
+        let re = t.rotation.map_or(0.0, |g| {
+            let m = &self.world[self.effectors[e].joint];
+            super::limits::angle_between(g, rotation_of(&Mat3::from_mat4(*m)))
+        });
         (pe, re)
     }
 

@@ -74,6 +74,16 @@ impl Default for TwoBoneIk {
     }
 }
 
+/// The rotation about the unit `axis` by the angle whose cosine and sine are `c` and `s` (unit
+/// length): half-angle formulas, no trigonometry.
+#[inline]
+fn axis_rotation(axis: Vec3, c: Real, s: Real) -> Quat {
+    let ch = (0.5 * (1.0 + c)).max(0.0).sqrt();
+    let sh = (0.5 * (1.0 - c)).max(0.0).sqrt();
+    let sh = if s < 0.0 { -sh } else { sh };
+    Quat::from_xyzw(axis.x * sh, axis.y * sh, axis.z * sh, ch)
+}
+
 fn safe_axis_angle(axis: Vec3, angle: Real) -> Quat {
     if angle == 0.0 {
         Quat::IDENTITY
@@ -169,15 +179,20 @@ impl TwoBoneIk {
         let (un, vn) = (n.dot(u), n.dot(v));
         let (up, vp) = (u - n * un, v - n * vn);
         let (lup, lvp) = (up.length(), vp.length());
-        let phi = if lup > tiny && lvp > tiny && n != Vec3::ZERO {
-            let alpha = n.dot(up.cross(vp)).atan2(up.dot(vp));
-            let c = (l1 * l1 + l2 * l2 - d * d - 2.0 * un * vn) / (2.0 * lup * lvp);
-            super::limits::wrap_angle(c.clamp(-1.0, 1.0).acos() - alpha)
+        // cos and sin of φ = β - α from those of β (law of cosines) and α (the current angle),
+        // without trigonometry.
+        let (cphi, sphi) = if lup > tiny && lvp > tiny && n != Vec3::ZERO {
+            let c =
+                ((l1 * l1 + l2 * l2 - d * d - 2.0 * un * vn) / (2.0 * lup * lvp)).clamp(-1.0, 1.0);
+            let sb = (1.0 - c * c).max(0.0).sqrt();
+            let k = 1.0 / (lup * lvp);
+            let (ca, sa) = (up.dot(vp) * k, n.dot(up.cross(vp)) * k);
+            (c * ca + sb * sa, sb * ca - c * sa)
         } else {
-            0.0
+            (1.0, 0.0)
         };
         let weight = self.weight.clamp(0.0, 1.0);
-        let bend = safe_axis_angle(n, phi);
+        let bend = axis_rotation(n, cphi, sphi);
         let e1 = m + bend * v;
         // 3. Aim.
         let lt = t.length();
@@ -195,25 +210,32 @@ impl TwoBoneIk {
             let pole = inv.transform_vector3(self.pole);
             let mp = m1 - a * a.dot(m1);
             let pp = pole - a * a.dot(pole);
-            if mp.length_squared() > tiny * tiny && pp.length_squared() > tiny * tiny {
-                let angle = a.dot(mp.cross(pp)).atan2(mp.dot(pp));
-                start_q = safe_axis_angle(a, angle) * start_q;
+            let (lmp, lpp) = (mp.length(), pp.length());
+            if lmp > tiny && lpp > tiny {
+                let k = 1.0 / (lmp * lpp);
+                let turn = axis_rotation(a, mp.dot(pp) * k, a.dot(mp.cross(pp)) * k);
+                start_q = turn * start_q;
             }
             start_q = safe_axis_angle(a, self.twist) * start_q;
         }
         // 5. Weight.
-        let (start_w, phi_w) = if weight < 1.0 {
-            (Quat::IDENTITY.slerp(start_q, weight), phi * weight)
+        let (start_w, bend_w, mid_q) = if weight < 1.0 {
+            let phi = sphi.atan2(cphi) * weight;
+            (
+                Quat::IDENTITY.slerp(start_q, weight),
+                safe_axis_angle(n, phi),
+                safe_axis_angle(mid_axis, sense * phi),
+            )
         } else {
-            (start_q, phi)
+            (start_q, bend, axis_rotation(mid_axis, cphi, sense * sphi))
         };
-        let final_end = start_w * (m + safe_axis_angle(n, phi_w) * v);
+        let final_end = start_w * (m + bend_w * v);
         let error = (start.transform_point3(final_end) - self.target).length();
         let model_length = (mid.w_axis - start.w_axis).truncate().length()
             + (end.w_axis - mid.w_axis).truncate().length();
         TwoBoneResult {
             start_correction: start_w,
-            mid_correction: safe_axis_angle(mid_axis, sense * phi_w),
+            mid_correction: mid_q,
             reached: error <= Self::REACH_TOLERANCE * model_length,
             error,
         }
