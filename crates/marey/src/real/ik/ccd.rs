@@ -156,10 +156,13 @@ pub(crate) fn run(ws: &mut Workspace, options: &IkOptions) -> usize {
         if ws.converged(options.tolerance, options.rotation_tolerance) || stall.check(ws.cost()) {
             return it;
         }
+        ws.mark();
         for e in 0..ws.effectors.len() {
             sweep(ws, e);
             ws.fk();
         }
+        let cost = ws.cost();
+        ws.extrapolate(cost);
     }
     options.max_iterations
 }

@@ -132,7 +132,10 @@ pub(crate) fn run(ws: &mut Workspace, options: &IkOptions) -> usize {
         if ws.converged(options.tolerance, options.rotation_tolerance) || stall.check(ws.cost()) {
             return it;
         }
+        ws.mark();
         iterate(ws);
+        let cost = ws.cost();
+        ws.extrapolate(cost);
     }
     options.max_iterations
 }

@@ -336,6 +336,15 @@ pub(crate) fn run(ws: &mut Workspace, options: &IkOptions, solver: Solver) -> us
                     return it + 1;
                 }
             }
+        } else if solver == Solver::JacobianTranspose {
+            ws.mark();
+            apply(ws);
+            let c = ws.cost();
+            ws.extrapolate(c);
+            cost = residual(ws);
+            if stall.check(cost) {
+                return it + 1;
+            }
         } else {
             apply(ws);
             cost = residual(ws);

@@ -183,7 +183,7 @@ impl Solver {
 pub struct IkOptions {
     /// Which solver.
     pub solver: Solver,
-    /// The most iterations per attempt (a CCD or FABRIK sweep, a Jacobian step); 100 by default.
+    /// The most iterations per attempt (a CCD or FABRIK sweep, a Jacobian step); 400 by default.
     pub max_iterations: usize,
     /// Position tolerance as a fraction of the chain's length (the sum of its bone lengths and the
     /// effector offset): reached when the error is at most `tolerance × length`. 1e-4 by default.
@@ -204,7 +204,7 @@ impl Default for IkOptions {
     fn default() -> Self {
         IkOptions {
             solver: Solver::default(),
-            max_iterations: 100,
+            max_iterations: 400,
             tolerance: 1e-4,
             rotation_tolerance: 1e-4,
             damping: 0.05,

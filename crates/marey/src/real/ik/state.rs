@@ -44,6 +44,8 @@ pub struct Workspace {
     pub(crate) fk_points: Vec<Vec3>,
     pub(crate) scratch: super::jacobian::Scratch,
     pub(crate) rotations: Vec<Quat>,
+    pub(crate) before: Vec<Quat>,
+    pub(crate) accepted: Vec<Quat>,
     ancestors: Vec<usize>,
 }
 
@@ -288,6 +290,57 @@ impl Workspace {
             super::limits::angle_between(g, rotation_of(&Mat3::from_mat4(*m)))
         });
         (pe, re)
+    }
+
+    /// Remembers the current rotations as the start of an iteration (for [`Workspace::extrapolate`]).
+    pub(crate) fn mark(&mut self) {
+        self.before.clear();
+        self.before.extend(self.local.iter().map(|t| t.rotation));
+    }
+
+    /// Line search along the last iteration's step, for the first-order solvers (CCD, FABRIK,
+    /// Jacobian transpose), whose steps shrink slowly near a solution of a chain with few
+    /// degrees of freedom: tries the rotations moved on by 1, 2 and 4 more times the step taken
+    /// since [`mark`](Self::mark) (each projected onto its limit) and keeps the best, if it lowers
+    /// `cost` (the cost after the step). Leaves the model matrices up to date; returns the cost.
+    pub(crate) fn extrapolate(&mut self, cost: Real) -> Real {
+        self.accepted.clear();
+        self.accepted.extend(self.local.iter().map(|t| t.rotation));
+        let (mut best, mut best_factor, mut last) = (cost, 0.0, 0.0);
+        for factor in [1.0, 2.0, 4.0] {
+            self.step_along(factor);
+            last = factor;
+            let c = self.cost();
+            if c < best {
+                best = c;
+                best_factor = factor;
+            } else {
+                break;
+            }
+        }
+        if last != best_factor {
+            self.step_along(best_factor);
+        }
+        best
+    }
+
+    /// Sets the rotations to those accepted moved on by `factor` times the step from `before`
+    /// (0: the accepted ones), projected onto the limits; recomputes the model matrices.
+    fn step_along(&mut self, factor: Real) {
+        for k in 0..self.len() {
+            let r1 = self.accepted[k];
+            self.local[k].rotation = if factor == 0.0 {
+                r1
+            } else {
+                let mut d = r1 * self.before[k].conjugate();
+                if d.w < 0.0 {
+                    d = -d;
+                }
+                let r = Quat::from_scaled_axis(d.to_scaled_axis() * factor) * r1;
+                self.project(k, r.normalize())
+            };
+        }
+        self.fk();
     }
 
     /// The weighted scalar objective the restarts compare: Σ weight (pos/length + rot).
