@@ -75,9 +75,9 @@ pub(crate) fn turn_joint(ws: &mut Workspace, k: usize, goal: &Goal) -> Quat {
                 (None, Some(b)) => b,
                 (None, None) => return Quat::IDENTITY,
             };
-            let current = twist_angle(reference.conjugate() * r, axis);
+            let current = ws.angle[k];
             let new = clamp_circular(current + sign * step, min, max);
-            ws.local[k].rotation = reference * Quat::from_axis_angle(axis, new);
+            ws.set_hinge(k, new);
             Quat::from_axis_angle(w, sign * wrap_angle(new - current))
         }
         _ => {

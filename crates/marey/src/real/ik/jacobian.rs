@@ -12,7 +12,7 @@
 
 use super::super::prelude::*;
 use super::ccd::Stall;
-use super::limits::{clamp_circular, twist_angle};
+use super::limits::clamp_circular;
 use super::linalg::{cholesky_solve, jacobi_eigen};
 use super::state::rotation_of;
 use super::{IkOptions, JointLimit, Solver, Workspace};
@@ -36,7 +36,6 @@ pub(crate) struct Scratch {
     v: Vec<Real>,
     tmp: Vec<Real>,
     delta: Vec<Real>,
-    saved: Vec<Quat>,
 }
 
 fn setup(ws: &mut Workspace) {
@@ -171,22 +170,17 @@ fn apply(ws: &mut Workspace) {
     let mut j = 0;
     while j < n {
         let k = ws.scratch.cols[j].joint;
-        let r = ws.local[k].rotation;
-        let reference = ws.reference[k];
-        ws.local[k].rotation = match ws.limits[k] {
-            JointLimit::Hinge { axis, min, max } => {
-                let angle = twist_angle(reference.conjugate() * r, axis);
-                let new = clamp_circular(angle + ws.scratch.delta[j], min, max);
-                j += 1;
-                reference * Quat::from_axis_angle(axis, new)
-            }
-            _ => {
-                let d = &ws.scratch.delta[j..j + 3];
-                let v = Vec3::new(d[0], d[1], d[2]);
-                j += 3;
-                ws.project(k, Quat::from_scaled_axis(v) * r)
-            }
-        };
+        if let JointLimit::Hinge { min, max, .. } = ws.limits[k] {
+            let new = clamp_circular(ws.angle[k] + ws.scratch.delta[j], min, max);
+            ws.set_hinge(k, new);
+            j += 1;
+        } else {
+            let d = &ws.scratch.delta[j..j + 3];
+            let v = Vec3::new(d[0], d[1], d[2]);
+            j += 3;
+            let r = ws.local[k].rotation;
+            ws.local[k].rotation = ws.project(k, Quat::from_scaled_axis(v) * r);
+        }
     }
     ws.fk();
 }
@@ -318,18 +312,14 @@ pub(crate) fn run(ws: &mut Workspace, options: &IkOptions, solver: Solver) -> us
         if solver == Solver::Dls {
             // Levenberg-Marquardt: keep a step that lowers the error and trust the linear model
             // more; undo one that does not and damp harder.
-            ws.scratch.saved.clear();
-            ws.scratch.saved.extend(ws.local.iter().map(|t| t.rotation));
+            ws.mark();
             apply(ws);
             let new = residual(ws);
             if new < cost {
                 cost = new;
                 lambda = (lambda * 0.3).max(lambda_min);
             } else {
-                for (t, &r) in ws.local.iter_mut().zip(&ws.scratch.saved) {
-                    t.rotation = r;
-                }
-                ws.fk();
+                ws.restore_mark();
                 residual(ws);
                 lambda *= 4.0;
                 if lambda > lambda_max {

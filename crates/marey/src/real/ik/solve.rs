@@ -53,7 +53,7 @@ pub(crate) fn attempts(ws: &mut Workspace, options: &IkOptions, solver: Solver) 
                 let u = [rng.unit(), rng.unit(), rng.unit()];
                 let d = ws.limits[k].sample(u);
                 let r = ws.reference[k] * d;
-                ws.local[k].rotation = ws.project(k, r);
+                ws.set(k, r);
             }
             ws.fk();
         }
@@ -68,6 +68,10 @@ pub(crate) fn attempts(ws: &mut Workspace, options: &IkOptions, solver: Solver) 
             best = cost;
             ws.best.clear();
             ws.best.extend(ws.local.iter().map(|t| t.rotation));
+            ws.best_angle.clear();
+            let angles = core::mem::take(&mut ws.angle);
+            ws.best_angle.extend_from_slice(&angles);
+            ws.angle = angles;
         }
         if ws.converged(tol, rot_tol) {
             break;
@@ -76,6 +80,10 @@ pub(crate) fn attempts(ws: &mut Workspace, options: &IkOptions, solver: Solver) 
     for (t, &r) in ws.local.iter_mut().zip(&ws.best) {
         t.rotation = r;
     }
+    let angles = core::mem::take(&mut ws.best_angle);
+    ws.angle.clear();
+    ws.angle.extend_from_slice(&angles);
+    ws.best_angle = angles;
     ws.fk();
     total
 }
@@ -93,7 +101,7 @@ pub(crate) fn blend(ws: &mut Workspace, pose: &[Transform], weight: Real) {
             to = -to;
         }
         let r = from.slerp(to, weight);
-        ws.local[k].rotation = ws.project(k, r);
+        ws.set(k, r);
     }
     ws.fk();
 }

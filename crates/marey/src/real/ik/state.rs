@@ -46,6 +46,12 @@ pub struct Workspace {
     pub(crate) rotations: Vec<Quat>,
     pub(crate) before: Vec<Quat>,
     pub(crate) accepted: Vec<Quat>,
+    /// Per joint: the hinge angle when the joint is a hinge (its rotation is then
+    /// `reference * R(axis, angle)`), unused otherwise.
+    pub(crate) angle: Vec<Real>,
+    pub(crate) best_angle: Vec<Real>,
+    pub(crate) before_angle: Vec<Real>,
+    pub(crate) accepted_angle: Vec<Real>,
     ancestors: Vec<usize>,
 }
 
@@ -127,8 +133,11 @@ impl Workspace {
             }
             self.joints.extend_from_slice(chain.joints());
         }
-        self.joints.sort_unstable();
-        self.joints.dedup();
+        if chains.len() > 1 {
+            // A single chain is already in runtime order (parents first) without repeats.
+            self.joints.sort_unstable();
+            self.joints.dedup();
+        }
         let n = self.joints.len();
         for &j in &self.joints {
             let t = &pose[j];
@@ -166,18 +175,30 @@ impl Workspace {
         self.limits.clear();
         for k in 0..n {
             let j = self.joints[k];
-            let p = skeleton
-                .parent(j)
-                .and_then(|p| self.joints[..k].binary_search(&p).ok())
-                .unwrap_or(OUTSIDE);
+            let p = if chains.len() == 1 {
+                if k == 0 {
+                    OUTSIDE
+                } else {
+                    k - 1
+                }
+            } else {
+                skeleton
+                    .parent(j)
+                    .and_then(|p| self.joints[..k].binary_search(&p).ok())
+                    .unwrap_or(OUTSIDE)
+            };
             self.parent.push(p);
             let mut t = pose[j];
             t.rotation = t.rotation.normalize();
             self.local.push(t);
-            let (chain, i) = chains
-                .iter()
-                .find_map(|(c, _, _)| c.joints().iter().position(|&x| x == j).map(|i| (c, i)))
-                .unwrap_or((&first.0, 0));
+            let (chain, i) = if chains.len() == 1 {
+                (&first.0, k)
+            } else {
+                chains
+                    .iter()
+                    .find_map(|(c, _, _)| c.joints().iter().position(|&x| x == j).map(|i| (c, i)))
+                    .unwrap_or((&first.0, 0))
+            };
             self.reference.push(chain.references()[i]);
             self.limits.push(chain.limits()[i]);
         }
@@ -188,7 +209,11 @@ impl Workspace {
         self.moves.clear();
         self.moves.resize(n * chains.len(), false);
         for (e, (chain, target, weight)) in chains.iter().enumerate() {
-            let joint = self.joints.binary_search(&chain.tip()).unwrap_or(0);
+            let joint = if chains.len() == 1 {
+                n - 1
+            } else {
+                self.joints.binary_search(&chain.tip()).unwrap_or(0)
+            };
             let mut length = 0.0;
             let mut k = joint;
             while k != OUTSIDE {
@@ -210,9 +235,11 @@ impl Workspace {
             });
         }
         // Start from the pose projected onto the limits.
+        self.angle.clear();
+        self.angle.resize(n, 0.0);
         for k in 0..n {
             let r = self.local[k].rotation;
-            self.local[k].rotation = self.project(k, r);
+            self.set(k, r);
         }
         self.fk();
         self.initial.clear();
@@ -224,6 +251,25 @@ impl Workspace {
     #[inline]
     pub(crate) fn len(&self) -> usize {
         self.joints.len()
+    }
+
+    /// Sets the local rotation of joint `k` to `r` projected onto its limit (and its hinge angle).
+    #[inline]
+    pub(crate) fn set(&mut self, k: usize, r: Quat) {
+        let r = self.project(k, r);
+        self.local[k].rotation = r;
+        if let JointLimit::Hinge { axis, .. } = self.limits[k] {
+            self.angle[k] = super::limits::twist_angle(self.reference[k].conjugate() * r, axis);
+        }
+    }
+
+    /// Sets hinge joint `k` to the angle `a` (already within its range).
+    #[inline]
+    pub(crate) fn set_hinge(&mut self, k: usize, a: Real) {
+        if let JointLimit::Hinge { axis, .. } = self.limits[k] {
+            self.angle[k] = a;
+            self.local[k].rotation = self.reference[k] * Quat::from_axis_angle(axis, a);
+        }
     }
 
     /// Local rotation `r` of state joint `k` projected onto its limit.
@@ -296,6 +342,18 @@ impl Workspace {
     pub(crate) fn mark(&mut self) {
         self.before.clear();
         self.before.extend(self.local.iter().map(|t| t.rotation));
+        self.before_angle.clear();
+        self.before_angle.extend_from_slice(&self.angle);
+    }
+
+    /// Goes back to the rotations of the last [`mark`](Self::mark); recomputes the model matrices.
+    pub(crate) fn restore_mark(&mut self) {
+        for (t, &r) in self.local.iter_mut().zip(&self.before) {
+            t.rotation = r;
+        }
+        self.angle.clear();
+        self.angle.extend_from_slice(&self.before_angle);
+        self.fk();
     }
 
     /// Line search along the last iteration's step, for the first-order solvers (CCD, FABRIK,
@@ -306,6 +364,8 @@ impl Workspace {
     pub(crate) fn extrapolate(&mut self, cost: Real) -> Real {
         self.accepted.clear();
         self.accepted.extend(self.local.iter().map(|t| t.rotation));
+        self.accepted_angle.clear();
+        self.accepted_angle.extend_from_slice(&self.angle);
         let (mut best, mut best_factor, mut last) = (cost, 0.0, 0.0);
         for factor in [1.0, 2.0, 4.0] {
             self.step_along(factor);
@@ -329,16 +389,22 @@ impl Workspace {
     fn step_along(&mut self, factor: Real) {
         for k in 0..self.len() {
             let r1 = self.accepted[k];
-            self.local[k].rotation = if factor == 0.0 {
-                r1
+            if factor == 0.0 {
+                self.local[k].rotation = r1;
+                self.angle[k] = self.accepted_angle[k];
+            } else if let JointLimit::Hinge { min, max, .. } = self.limits[k] {
+                let a1 = self.accepted_angle[k];
+                let step = super::limits::wrap_angle(a1 - self.before_angle[k]);
+                let a = super::limits::clamp_circular(a1 + factor * step, min, max);
+                self.set_hinge(k, a);
             } else {
                 let mut d = r1 * self.before[k].conjugate();
                 if d.w < 0.0 {
                     d = -d;
                 }
                 let r = Quat::from_scaled_axis(d.to_scaled_axis() * factor) * r1;
-                self.project(k, r.normalize())
-            };
+                self.local[k].rotation = self.project(k, r.normalize());
+            }
         }
         self.fk();
     }

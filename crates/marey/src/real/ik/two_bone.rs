@@ -280,7 +280,7 @@ impl TwoBoneIk {
             .enumerate()
         {
             let r = (ws.local[k].rotation * c).normalize();
-            ws.local[k].rotation = ws.project(k, r);
+            ws.set(k, r);
         }
         ws.fk();
         for (o, t) in out.iter_mut().zip(&ws.local) {
