@@ -151,7 +151,7 @@ impl AimIk {
     }
 
     /// Aims the single joint of `chain` (a chain of one joint, whose limit is honoured): writes
-    /// its new local rotation to `out[0]`. `pose` and `root` as in [`solve`](super::solve).
+    /// its new local rotation to `out[0]`. `pose` and `root` as in [`solve`](super::solve()).
     ///
     /// # Errors
     /// [`Error::InvalidArgument`] `"chain"` unless the chain has 1 joint; [`Error::Length`] for

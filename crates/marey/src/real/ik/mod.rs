@@ -4,7 +4,7 @@
 //! (`&[Transform]`, as sampling gives it), and returns new local rotations for the joints of a
 //! [`Chain`] (root joint down to tip joint), written into a caller-owned `&mut [Quat]`, one per
 //! chain joint, root first. Apply them with [`Chain::apply`]. Nothing panics: bad input is an
-//! [`Error`]; an unreachable target gives the closest pose found and `reached = false`; straight
+//! [`Error`](crate::Error); an unreachable target gives the closest pose found and `reached = false`; straight
 //! chains, targets on the chain's axis or at its root and zero-length bones give finite results.
 //! Solving is deterministic: the same input gives the same output bit for bit.
 //!
@@ -14,14 +14,14 @@
 //!   `IKTwoBoneJob`: target, pole vector, mid-joint axis, twist, soften, weight.
 //! - [`AimIk`]: turns one joint so that a forward axis points at a target (look-at), with an up
 //!   axis, pole, offset and weight, as ozz's `IKAimJob`.
-//! - [`solve`] with a [`Solver`]: the iterative solvers on chains of any length, for position,
+//! - [`solve()`] with a [`Solver`]: the iterative solvers on chains of any length, for position,
 //!   orientation or both ([`Target`]): cyclic coordinate descent ([`Solver::Ccd`]), FABRIK
 //!   (Aristidou and Lasenby 2011, [`Solver::Fabrik`]) and the Jacobian family (transpose,
 //!   pseudo-inverse, damped least squares with adaptive damping, selectively damped least
 //!   squares).
 //! - [`solve_multi`]: several effectors on one tree. The Jacobian solvers solve them jointly, with
 //!   per-effector weights; CCD and FABRIK solve the chains one after the other in the order given.
-//! - [`bake`]: a solver applied on every frame of a clip (foot planting, reaching for a moving
+//! - [`bake()`]: a solver applied on every frame of a clip (foot planting, reaching for a moving
 //!   target), blended with the clip by a weight, giving a new clip.
 //!
 //! ## Joint limits

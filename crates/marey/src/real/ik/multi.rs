@@ -32,7 +32,7 @@ pub struct Effector<'a> {
 /// # Errors
 /// [`Error::Length`] for `out` (one per joint) or `results` (one per effector);
 /// [`Error::InvalidArgument`] `"effectors"` for none, or for Jacobian solvers whose chains do not
-/// share their root; the errors of [`solve`].
+/// share their root; the errors of [`solve()`].
 #[allow(clippy::too_many_arguments)]
 pub fn solve_multi(
     skeleton: &Skeleton,

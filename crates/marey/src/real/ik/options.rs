@@ -106,7 +106,7 @@ impl Target {
     }
 }
 
-/// The iterative solvers of [`solve`](super::solve) and [`solve_multi`](super::solve_multi).
+/// The iterative solvers of [`solve`](super::solve()) and [`solve_multi`](super::solve_multi()).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash)]
 pub enum Solver {
     /// Cyclic coordinate descent: each joint in turn, tip to root, turns to bring the effector

@@ -244,7 +244,7 @@ impl TwoBoneIk {
     /// Solves a chain of exactly three joints of a skeleton: writes the new local rotations of
     /// the start, mid and end joints to `out` (the end's unchanged), each projected onto its
     /// joint's limit (so with limits the target may be missed: `reached` and `error` are those
-    /// of the returned pose). `pose` and `root` as in [`solve`](super::solve).
+    /// of the returned pose). `pose` and `root` as in [`solve`](super::solve()).
     ///
     /// # Errors
     /// [`Error::InvalidArgument`] `"chain"` unless the chain has 3 joints; [`Error::Length`] for
