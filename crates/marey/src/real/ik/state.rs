@@ -358,8 +358,9 @@ impl Workspace {
 
     /// Line search along the last iteration's step, for the first-order solvers (CCD, FABRIK,
     /// Jacobian transpose), whose steps shrink slowly near a solution of a chain with few
-    /// degrees of freedom: tries the rotations moved on by 1, 2 and 4 more times the step taken
-    /// since [`mark`](Self::mark) (each projected onto its limit) and keeps the best, if it lowers
+    /// degrees of freedom: tries the rotations moved on by 1, 2, 4, ... 64 more times the step taken
+    /// since [`mark`](Self::mark) (each projected onto its limit), doubling while the cost falls,
+    /// and keeps the best, if it lowers
     /// `cost` (the cost after the step). Leaves the model matrices up to date; returns the cost.
     pub(crate) fn extrapolate(&mut self, cost: Real) -> Real {
         self.accepted.clear();
@@ -367,7 +368,7 @@ impl Workspace {
         self.accepted_angle.clear();
         self.accepted_angle.extend_from_slice(&self.angle);
         let (mut best, mut best_factor, mut last) = (cost, 0.0, 0.0);
-        for factor in [1.0, 2.0, 4.0] {
+        for factor in [1.0, 2.0, 4.0, 8.0, 16.0, 32.0, 64.0] {
             self.step_along(factor);
             last = factor;
             let c = self.cost();
