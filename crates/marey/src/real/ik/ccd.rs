@@ -48,6 +48,9 @@ pub(crate) struct Goal {
     /// For a hinge: the model-space angle about its axis to turn by, overriding `position` (FABRIK
     /// computes it from several points).
     pub hinge_angle: Option<Real>,
+    /// For a 3-DOF joint: the model-space rotation to turn by, overriding `position` (FABRIK
+    /// fits it to several points).
+    pub ball_turn: Option<Quat>,
 }
 
 /// Turns state joint `k` toward `goal` within its limit; returns the model-space rotation the
@@ -81,9 +84,10 @@ pub(crate) fn turn_joint(ws: &mut Workspace, k: usize, goal: &Goal) -> Quat {
             Quat::from_axis_angle(w, sign * wrap_angle(new - current))
         }
         _ => {
-            let pos = goal
-                .position
-                .and_then(|(p, g)| arc(p - pk, g - pk, goal.tiny));
+            let pos = goal.ball_turn.or_else(|| {
+                goal.position
+                    .and_then(|(p, g)| arc(p - pk, g - pk, goal.tiny))
+            });
             let rot = goal.rotation.map(|(q, g)| {
                 let d = g * q.conjugate();
                 if d.w < 0.0 {
@@ -140,6 +144,7 @@ pub(crate) fn sweep(ws: &mut Workspace, e: usize) {
             wr,
             tiny: eff.length * 1e-9,
             hinge_angle: None,
+            ball_turn: None,
         };
         let pk = ws.world[k].w_axis.truncate();
         let turn = turn_joint(ws, k, &goal);

@@ -15,6 +15,7 @@
 
 use super::super::prelude::*;
 use super::ccd::{turn_joint, Goal, Stall};
+use super::linalg::jacobi_eigen;
 use super::{IkOptions, Workspace};
 
 /// The effector point of the chain under the current model matrices, and whether it is distinct
@@ -83,6 +84,14 @@ fn iterate(ws: &mut Workspace) {
                 }
                 _ => None,
             };
+            // A 3-DOF joint with two or more points below: the rotation that best maps them onto
+            // their targets (Horn's quaternion fit), so that it also twists the plane of a hinge
+            // below it toward the target.
+            let ball_turn = if hinge_angle.is_none() && m - k > 2 {
+                fit_rotation(&ws.fk_points[k + 1..m], &ws.points[k + 1..m], pk)
+            } else {
+                None
+            };
             let goal = Goal {
                 position: Some((ws.fk_points[k + 1], ws.points[k + 1])),
                 rotation: None,
@@ -90,6 +99,7 @@ fn iterate(ws: &mut Workspace) {
                 wr: 0.0,
                 tiny,
                 hinge_angle,
+                ball_turn,
             };
             let turn = turn_joint(ws, k, &goal);
             for j in k + 1..m {
@@ -112,10 +122,54 @@ fn iterate(ws: &mut Workspace) {
             wr: 1.0,
             tiny,
             hinge_angle: None,
+            ball_turn: None,
         };
         turn_joint(ws, k, &goal);
         refresh(ws, k);
     }
+}
+
+/// The rotation `q` maximising `Σ (b_j - c) · q (a_j - c)` (Horn 1987: the eigenvector of the
+/// largest eigenvalue of a symmetric 4 × 4 matrix), `None` when the fit is degenerate.
+fn fit_rotation(a: &[Vec3], b: &[Vec3], c: Vec3) -> Option<Quat> {
+    let mut s = [[0.0 as Real; 3]; 3];
+    for (p, q) in a.iter().zip(b) {
+        let (p, q) = ((*p - c).to_array(), (*q - c).to_array());
+        for i in 0..3 {
+            for j in 0..3 {
+                s[i][j] += p[i] * q[j];
+            }
+        }
+    }
+    let [[xx, xy, xz], [yx, yy, yz], [zx, zy, zz]] = s;
+    let mut n = [
+        xx + yy + zz,
+        yz - zy,
+        zx - xz,
+        xy - yx,
+        yz - zy,
+        xx - yy - zz,
+        xy + yx,
+        zx + xz,
+        zx - xz,
+        xy + yx,
+        -xx + yy - zz,
+        yz + zy,
+        xy - yx,
+        zx + xz,
+        yz + zy,
+        -xx - yy + zz,
+    ];
+    let mut v = [0.0 as Real; 16];
+    jacobi_eigen(&mut n, 4, &mut v);
+    let mut best = 0;
+    for i in 1..4 {
+        if n[i * 4 + i] > n[best * 4 + best] {
+            best = i;
+        }
+    }
+    let q = Quat::from_xyzw(v[4 + best], v[8 + best], v[12 + best], v[best]);
+    (q.is_finite() && q.length_squared() > 0.5).then(|| q.normalize())
 }
 
 /// Recomputes the model matrix of chain joint `k` from its parent's.
