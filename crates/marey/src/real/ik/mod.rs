@@ -63,6 +63,7 @@ pub mod fabrik;
 pub mod jacobian;
 pub mod limits;
 pub mod linalg;
+pub mod line_search;
 pub mod multi;
 pub mod options;
 pub mod solve;
