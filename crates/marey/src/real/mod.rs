@@ -18,6 +18,7 @@ pub mod curve;
 pub mod deform;
 pub mod euler;
 pub mod fastmath;
+pub mod ik;
 pub mod interp;
 pub mod matrix;
 pub mod mean;
