@@ -33,6 +33,7 @@ pub mod bvh;
 pub mod convert;
 pub mod error;
 pub mod gltf;
+pub mod mesh;
 pub mod scene;
 
 use std::path::Path;
@@ -42,7 +43,8 @@ pub use bvh::{Bvh, BvhJoint, BvhJointSpec, BvhLayout, Channel, PositionChannels,
 pub use convert::{bvh_from_scene, convert, load_bvh, resample, save, scene_from_bvh, SaveOptions};
 pub use error::{Error, Result};
 pub use gltf::{load_gltf, load_gltf_bytes, save_gltf, GltfWriteOptions};
-pub use scene::{Mesh, MeshInstance, Primitive, Scene, SceneRoots, Source};
+pub use mesh::{Influences, Mesh, MorphTarget, Primitive, Topology, WEIGHT_SUM_TOLERANCE};
+pub use scene::{MeshInstance, Scene, SceneRoots, Source};
 
 /// Reads any supported file into a [`Scene`]: `.bvh` by extension (position channels read with
 /// [`PositionMode::Replace`]), anything else as glTF (`.gltf` or `.glb`, told apart by content).

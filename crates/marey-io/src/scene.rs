@@ -1,6 +1,9 @@
 //! [`Scene`]: what an imported file holds, in marey's engine types.
 
 use marey::f64::anim::{Clip, Skeleton, Skin};
+use marey::f64::Mat4;
+
+pub use crate::mesh::{Influences, Mesh, MorphTarget, Primitive, Topology};
 
 /// Where a [`Scene`] came from.
 #[derive(Clone, Debug, PartialEq)]
@@ -21,32 +24,6 @@ pub struct SceneRoots {
     pub name: String,
     /// Root nodes, as glTF node indices.
     pub nodes: Vec<usize>,
-}
-
-/// One primitive of a mesh, with the vertex data skinning needs (decoded to `f64`).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Primitive {
-    /// Number of vertices (the `POSITION` accessor's count, 0 without one).
-    pub vertex_count: usize,
-    /// `POSITION`, model units; empty if absent.
-    pub positions: Vec<[f64; 3]>,
-    /// `JOINTS_0`: indices into the skin's joint list; empty if absent.
-    pub joints: Vec<[u32; 4]>,
-    /// `WEIGHTS_0` (normalized integers decoded per the spec); empty if absent. Not renormalised.
-    pub weights: Vec<[f64; 4]>,
-    /// Number of morph targets.
-    pub morph_targets: usize,
-}
-
-/// A glTF mesh (only what animation needs: vertex counts, skinning attributes, morph targets).
-#[derive(Clone, Debug, Default, PartialEq)]
-pub struct Mesh {
-    /// The mesh's name (may be empty).
-    pub name: String,
-    /// Its primitives.
-    pub primitives: Vec<Primitive>,
-    /// Default morph weights (`mesh.weights`), empty if absent.
-    pub weights: Vec<f64>,
 }
 
 /// A node that draws a mesh, maybe skinned.
@@ -113,6 +90,24 @@ impl Scene {
                 .ok()
                 .filter(|&i| i < self.clips.len())
         })
+    }
+
+    /// The matrix that takes the vertices of `instance` (after skinning, for a skinned one) to
+    /// world space, given the world matrices `models` of every runtime joint (as
+    /// [`local_to_model`](marey::f64::anim::local_to_model) gives them, in runtime order).
+    ///
+    /// This is where the glTF rule lives that **a skinned mesh ignores its node's transform**
+    /// (glTF 2.0 §3.7.3.3: "only the joint transforms are applied to the skinned mesh; the
+    /// transform of the skinned mesh node MUST be ignored"): for a skinned instance it is the
+    /// identity, since skinning matrices `models[joint] * inverse_bind` already give world
+    /// space; otherwise it is the node's world matrix. `None` when `models` lacks the node.
+    #[must_use]
+    pub fn mesh_transform(&self, instance: &MeshInstance, models: &[Mat4]) -> Option<Mat4> {
+        if instance.skin.is_some() {
+            return Some(Mat4::IDENTITY);
+        }
+        let j = self.skeleton.from_raw_index(instance.node)?;
+        models.get(j).copied()
     }
 
     /// The runtime joint of a node given by name or as `#N` (raw node index N).

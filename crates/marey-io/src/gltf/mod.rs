@@ -32,6 +32,7 @@
 //! glTF-Validator accepts without errors.
 
 mod accessor;
+mod mesh;
 mod read;
 mod write;
 

@@ -13,8 +13,9 @@ use marey::f64::anim::{
 use marey::f64::{Mat4, Quat, Vec3};
 
 use super::accessor::{self, Buffers};
+use super::mesh;
 use crate::error::{Error, Result};
-use crate::scene::{Mesh, MeshInstance, Primitive, Scene, SceneRoots, Source};
+use crate::scene::{Mesh, MeshInstance, Scene, SceneRoots, Source};
 
 /// Splits a GLB container into its JSON and BIN chunks, checking every length.
 fn split_glb<'a>(path: &Path, b: &'a [u8]) -> Result<(&'a [u8], Option<&'a [u8]>)> {
@@ -260,70 +261,8 @@ pub(crate) fn load_bytes(bytes: &[u8], path: &Path) -> Result<Scene> {
         });
     }
 
-    // Meshes (vertex data for skinning; morph target counts for weights tracks).
-    let mut meshes = Vec::with_capacity(root.meshes.len());
-    for (mi, m) in root.meshes.iter().enumerate() {
-        let mut mesh = Mesh {
-            name: m.name.clone().unwrap_or_default(),
-            primitives: Vec::new(),
-            weights: m.weights.iter().flatten().map(|&w| f64::from(w)).collect(),
-        };
-        for (pi, p) in m.primitives.iter().enumerate() {
-            let mut prim = Primitive {
-                morph_targets: p.targets.as_ref().map_or(0, Vec::len),
-                ..Primitive::default()
-            };
-            for (sem, &acc) in &p.attributes {
-                let ptr = format!("/meshes/{mi}/primitives/{pi}/attributes");
-                use json::mesh::Semantic;
-                match sem {
-                    Checked::Valid(Semantic::Positions) => {
-                        match accessor::read(&mut buffers, acc.value(), &ptr) {
-                            Ok((d, Type::Vec3, _)) => {
-                                prim.vertex_count = d.values.len() / 3;
-                                prim.positions = d
-                                    .values
-                                    .chunks_exact(3)
-                                    .map(|c| [c[0], c[1], c[2]])
-                                    .collect();
-                            }
-                            Ok(_) => warnings
-                                .push(format!("{file}: {ptr}/POSITION: expected VEC3; ignored")),
-                            Err(e) => warnings.push(format!("{e} (mesh data ignored)")),
-                        }
-                    }
-                    Checked::Valid(Semantic::Joints(0)) => {
-                        match accessor::read(&mut buffers, acc.value(), &ptr) {
-                            Ok((d, Type::Vec4, _)) => {
-                                prim.joints = d
-                                    .values
-                                    .chunks_exact(4)
-                                    .map(|c| c.map_or4(|v| v as u32))
-                                    .collect();
-                            }
-                            Ok(_) => warnings
-                                .push(format!("{file}: {ptr}/JOINTS_0: expected VEC4; ignored")),
-                            Err(e) => warnings.push(format!("{e} (mesh data ignored)")),
-                        }
-                    }
-                    Checked::Valid(Semantic::Weights(0)) => {
-                        match accessor::read(&mut buffers, acc.value(), &ptr) {
-                            Ok((d, Type::Vec4, _)) => {
-                                prim.weights =
-                                    d.values.chunks_exact(4).map(|c| c.map_or4(|v| v)).collect();
-                            }
-                            Ok(_) => warnings
-                                .push(format!("{file}: {ptr}/WEIGHTS_0: expected VEC4; ignored")),
-                            Err(e) => warnings.push(format!("{e} (mesh data ignored)")),
-                        }
-                    }
-                    _ => {}
-                }
-            }
-            mesh.primitives.push(prim);
-        }
-        meshes.push(mesh);
-    }
+    // Meshes: vertex data, triangles, influences, morph targets (mesh.rs).
+    let mut meshes = mesh::read_meshes(path, &root, &mut buffers, &file, &mut warnings)?;
     let mesh_instances: Vec<MeshInstance> = nodes
         .iter()
         .enumerate()
@@ -400,6 +339,14 @@ pub(crate) fn load_bytes(bytes: &[u8], path: &Path) -> Result<Scene> {
         );
     }
 
+    mesh::check_joints(
+        path,
+        &mut meshes,
+        &mesh_instances,
+        &skins,
+        &file,
+        &mut warnings,
+    )?;
     skin_checks(
         &root,
         &skeleton,
@@ -714,16 +661,6 @@ fn pointer_of(p: &str) -> String {
     out
 }
 
-trait MapOr4 {
-    fn map_or4<T>(&self, f: impl Fn(f64) -> T) -> [T; 4];
-}
-
-impl MapOr4 for [f64] {
-    fn map_or4<T>(&self, f: impl Fn(f64) -> T) -> [T; 4] {
-        [f(self[0]), f(self[1]), f(self[2]), f(self[3])]
-    }
-}
-
 /// Repairs to the JSON before the `gltf` crate's model sees it, each reported: channels without
 /// `target.node` (allowed by glTF: "the channel should be ignored") are removed; empty top-level
 /// arrays and empty objects in them (glTF forbids both) are reported.
@@ -821,11 +758,10 @@ fn skin_checks(
         }
     }
     for (i, n) in root.nodes.iter().enumerate() {
-        let skinned_mesh = n.mesh.and_then(|m| meshes.get(m.value())).map(|m| {
-            m.primitives
-                .iter()
-                .any(|p| !p.joints.is_empty() || !p.weights.is_empty())
-        });
+        let skinned_mesh = n
+            .mesh
+            .and_then(|m| meshes.get(m.value()))
+            .map(|m| m.primitives.iter().any(|p| p.is_skinned()));
         match (n.skin.is_some(), skinned_mesh) {
             (true, None) => warnings.push(format!("{file}: /nodes/{i}: has a skin but no mesh")),
             (true, Some(false)) => warnings.push(format!(
