@@ -4,120 +4,13 @@
 //! ../shared/data (skipped when missing), and hand-made documents for what the files lack
 //! (strips, fans, eight influences) and for every malformed input.
 mod common;
+mod raw_gltf;
+
+use raw_gltf::{b64_decode, raw};
 
 use std::path::Path;
 
 use serde_json::{json, Value};
-
-// ---------------------------------------------------------------------------------------------
-// An independent reader: the document's JSON and buffers, accessors decoded from their bytes.
-
-struct Raw {
-    doc: Value,
-    buffers: Vec<Vec<u8>>,
-}
-
-fn b64_decode(s: &str) -> Vec<u8> {
-    let val = |c: u8| match c {
-        b'A'..=b'Z' => c - b'A',
-        b'a'..=b'z' => c - b'a' + 26,
-        b'0'..=b'9' => c - b'0' + 52,
-        b'+' => 62,
-        _ => 63,
-    };
-    let bytes: Vec<u8> = s.bytes().filter(|&c| c != b'=').map(val).collect();
-    let mut out = Vec::new();
-    for c in bytes.chunks(4) {
-        let n = c
-            .iter()
-            .enumerate()
-            .fold(0u32, |n, (i, &v)| n | (u32::from(v) << (18 - 6 * i)));
-        out.extend_from_slice(&n.to_be_bytes()[1..c.len()]);
-    }
-    out
-}
-
-fn raw(path: &Path) -> Raw {
-    let b = std::fs::read(path).unwrap();
-    let (doc, bin): (Value, Option<Vec<u8>>) = if b.starts_with(b"glTF") {
-        let len = u32::from_le_bytes(b[12..16].try_into().unwrap()) as usize;
-        let doc = serde_json::from_slice(&b[20..20 + len]).unwrap();
-        let at = 20 + len;
-        let blen = u32::from_le_bytes(b[at..at + 4].try_into().unwrap()) as usize;
-        (doc, Some(b[at + 8..at + 8 + blen].to_vec()))
-    } else {
-        (serde_json::from_slice(&b).unwrap(), None)
-    };
-    let mut buffers = Vec::new();
-    for buf in doc["buffers"].as_array().unwrap() {
-        buffers.push(match buf["uri"].as_str() {
-            None => bin.clone().unwrap(),
-            Some(u) if u.starts_with("data:") => b64_decode(&u[u.find(',').unwrap() + 1..]),
-            Some(u) => std::fs::read(path.parent().unwrap().join(u)).unwrap(),
-        });
-    }
-    Raw { doc, buffers }
-}
-
-impl Raw {
-    /// Accessor `i` as rows of its components (`None` for sparse accessors: not decoded here).
-    fn accessor(&self, i: usize) -> Option<Vec<Vec<f64>>> {
-        let a = &self.doc["accessors"][i];
-        if a.get("sparse").is_some() {
-            return None;
-        }
-        let n = match a["type"].as_str().unwrap() {
-            "SCALAR" => 1,
-            "VEC2" => 2,
-            "VEC3" => 3,
-            "VEC4" => 4,
-            "MAT4" => 16,
-            t => panic!("type {t}"),
-        };
-        let ct = a["componentType"].as_u64().unwrap();
-        let size = match ct {
-            5120 | 5121 => 1,
-            5122 | 5123 => 2,
-            _ => 4,
-        };
-        let count = a["count"].as_u64().unwrap() as usize;
-        let Some(view) = a["bufferView"].as_u64() else {
-            return Some(vec![vec![0.0; n]; count]);
-        };
-        let v = &self.doc["bufferViews"][view as usize];
-        let buf = &self.buffers[v["buffer"].as_u64().unwrap() as usize];
-        let start = v["byteOffset"].as_u64().unwrap_or(0) as usize
-            + a["byteOffset"].as_u64().unwrap_or(0) as usize;
-        let stride = v["byteStride"].as_u64().map_or(n * size, |s| s as usize);
-        let norm = a["normalized"].as_bool().unwrap_or(false);
-        let one = |b: &[u8]| -> f64 {
-            let x = match ct {
-                5120 => f64::from(b[0] as i8),
-                5121 => f64::from(b[0]),
-                5122 => f64::from(i16::from_le_bytes([b[0], b[1]])),
-                5123 => f64::from(u16::from_le_bytes([b[0], b[1]])),
-                5125 => f64::from(u32::from_le_bytes(b[..4].try_into().unwrap())),
-                _ => f64::from(f32::from_le_bytes(b[..4].try_into().unwrap())),
-            };
-            match (ct, norm) {
-                (5120, true) => (x / 127.0).max(-1.0),
-                (5121, true) => x / 255.0,
-                (5122, true) => (x / 32767.0).max(-1.0),
-                (5123, true) => x / 65535.0,
-                _ => x,
-            }
-        };
-        Some(
-            (0..count)
-                .map(|e| {
-                    (0..n)
-                        .map(|c| one(&buf[start + e * stride + c * size..]))
-                        .collect()
-                })
-                .collect(),
-        )
-    }
-}
 
 fn rows3(v: &[[f64; 3]]) -> Vec<Vec<f64>> {
     v.iter().map(|r| r.to_vec()).collect()

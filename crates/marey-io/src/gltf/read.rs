@@ -274,6 +274,14 @@ pub(crate) fn load_bytes(bytes: &[u8], path: &Path) -> Result<Scene> {
             })
         })
         .collect();
+    for (i, n) in nodes.iter().enumerate() {
+        if n.weights.is_some() {
+            warnings.push(format!(
+                "{file}: /nodes/{i}/weights: a node's own morph weights are not read; the mesh's \
+                 `weights` are the defaults"
+            ));
+        }
+    }
 
     // Skins.
     let mut skins = Vec::with_capacity(root.skins.len());
