@@ -227,7 +227,7 @@ impl Surface {
     ///
     /// # Errors
     /// [`marey::Error::NonFinite`] for a non-finite time; the errors of
-    /// [`skin_frames`](marey::f64::deform::skin_frames) (output lengths, normals the mesh lacks).
+    /// [`skin_frames`] (output lengths, normals the mesh lacks).
     pub fn deform_times(
         &self,
         skeleton: &Skeleton,
