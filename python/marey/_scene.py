@@ -521,6 +521,18 @@ class Scene:
         self.meshes = list(meshes)
         self.path = path
 
+    @property
+    def surfaces(self) -> list[Any]:
+        """The file's drawn mesh primitives, :class:`marey.Surface` (glTF; read from ``path`` on
+        first use, empty for BVH or a scene built in memory)."""
+        cached = self.__dict__.get("_surfaces")
+        if cached is None:
+            from ._skin import load_surfaces
+
+            cached = load_surfaces(self.path, self.skeleton) if self.path and self.source == "gltf" else []
+            self.__dict__["_surfaces"] = cached
+        return cached
+
     def clip(self, key: Union[int, str]) -> Clip:
         """``self.clips[key]``; a str that names no clip but is a number (``"2"``) is an index."""
         if isinstance(key, str) and key not in self.clips and key.isdigit():

@@ -9,6 +9,8 @@
 //! - `marey convert IN OUT [--fps F]`: between BVH, `.gltf` and `.glb`.
 //! - `marey fk FILE [--clip C] [--fps F] --out FILE.npy|.csv|.json`: world positions of every
 //!   joint on every frame.
+//! - `marey skin FILE [--clip C] --time T [--method lbs|dqs|cor] [--format json|table] [--out
+//!   FILE.obj|.ply]`: every mesh primitive deformed, in world space.
 //!
 //! Nodes are listed by their index in the file (glTF node index; BVH joint order with End Sites
 //! as joints named `<parent>_end`). Wherever a command takes a joint it accepts a name or `#N`
@@ -25,6 +27,7 @@ mod demo;
 mod fk;
 mod inspect;
 mod sample;
+mod skin;
 
 /// marey: character-animation kinematics.
 #[derive(Parser)]
@@ -100,6 +103,28 @@ enum Command {
         /// Output file: .npy, .csv or .json (written atomically).
         #[arg(long, value_name = "FILE")]
         out: PathBuf,
+    },
+    /// Every mesh primitive deformed at one clip time (skinning, morph targets), in world space
+    /// as a renderer draws it: JSON `{"meshes": [{"node", "primitive", "positions", "normals"}]}`,
+    /// a table, or an .obj / .ply file.
+    Skin {
+        /// A .gltf or .glb file.
+        file: PathBuf,
+        /// The clip, by name or index (default: the first clip; the rest pose without clips).
+        #[arg(long, value_name = "NAME|INDEX")]
+        clip: Option<String>,
+        /// Clip time in seconds.
+        #[arg(long, value_name = "T", allow_negative_numbers = true)]
+        time: f64,
+        /// Skinning method: linear blend, dual quaternion, centres of rotation.
+        #[arg(long, value_name = "lbs|dqs|cor", default_value = "lbs")]
+        method: String,
+        /// Output format (default: a table, or a one-line summary with --out).
+        #[arg(long, value_enum)]
+        format: Option<Format>,
+        /// Also write the deformed meshes to this .obj or .ply file (atomically).
+        #[arg(long, value_name = "FILE")]
+        out: Option<PathBuf>,
     },
 }
 
@@ -223,6 +248,22 @@ fn run(command: Command) -> anyhow::Result<()> {
             fps,
             out: dest,
         } => fk::run(&file, clip.as_deref(), fps, &dest),
+        Command::Skin {
+            file,
+            clip,
+            time,
+            method,
+            format,
+            out: dest,
+        } => skin::run(
+            &file,
+            clip.as_deref(),
+            time,
+            &method,
+            format,
+            dest.as_deref(),
+            &mut out,
+        ),
     }
 }
 

@@ -325,3 +325,27 @@ impl Surface {
         )
     }
 }
+
+/// The skinning methods by the names the command line and Python take (`"lbs"`, `"dqs"`,
+/// `"cor"`), in that order.
+pub const METHOD_NAMES: [&str; 3] = ["lbs", "dqs", "cor"];
+
+/// The [`Method`] named `name` (one of [`METHOD_NAMES`], any case), or a message saying what
+/// is possible.
+///
+/// # Errors
+/// A one-line message for an unknown name, or for a method this build of the engine lacks.
+pub fn method_from_name(name: &str) -> std::result::Result<Method, String> {
+    match name.to_ascii_lowercase().as_str() {
+        "lbs" | "linear" => Ok(Method::Linear),
+        "dqs" | "dualquat" => Ok(Method::DualQuat),
+        "cor" => Err(
+            "method \"cor\" (optimised centres of rotation) is not in this build of the engine yet"
+                .into(),
+        ),
+        _ => Err(format!(
+            "unknown method {name:?}: expected one of {}",
+            METHOD_NAMES.join(", ")
+        )),
+    }
+}

@@ -42,7 +42,7 @@ use std::path::Path;
 pub use atomic::write_atomic;
 pub use bvh::{Bvh, BvhJoint, BvhJointSpec, BvhLayout, Channel, PositionChannels, PositionMode};
 pub use convert::{bvh_from_scene, convert, load_bvh, resample, save, scene_from_bvh, SaveOptions};
-pub use deform::{Placement, Surface};
+pub use deform::{method_from_name, Placement, Surface, METHOD_NAMES};
 pub use error::{Error, Result};
 pub use gltf::{load_gltf, load_gltf_bytes, save_gltf, GltfWriteOptions};
 pub use mesh::{Influences, Mesh, MorphTarget, Primitive, Topology, WEIGHT_SUM_TOLERANCE};

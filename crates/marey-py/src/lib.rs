@@ -12,6 +12,7 @@ mod curves;
 mod interp;
 mod rotation;
 mod scene;
+mod skin;
 
 /// The extension module.
 #[pymodule]
@@ -21,5 +22,6 @@ fn _marey(m: &Bound<'_, PyModule>) -> PyResult<()> {
     interp::register(m)?;
     curves::register(m)?;
     scene::register(m)?;
+    skin::register(m)?;
     Ok(())
 }

@@ -225,7 +225,7 @@ fn interpolation_name(i: Interpolation) -> &'static str {
 /// The runtime skeleton: joints in depth-first order, every parent before its children.
 #[pyclass(module = "marey._marey", frozen)]
 pub struct SkeletonCore {
-    inner: Skeleton,
+    pub(crate) inner: Skeleton,
 }
 
 /// Checks the shapes of a batch FK call and returns the number of frames.
@@ -394,7 +394,7 @@ impl SkeletonCore {
 /// A runtime clip for one skeleton.
 #[pyclass(module = "marey._marey", frozen)]
 pub struct ClipCore {
-    inner: Clip,
+    pub(crate) inner: Clip,
 }
 
 fn check_clip(clip: &Clip, skeleton: &Skeleton) -> PyResult<()> {
