@@ -92,9 +92,10 @@ fn normals_and_rigid_morphed_meshes() {
         let len = (v[0] * v[0] + v[1] * v[1] + v[2] * v[2]).sqrt();
         assert!((len - 1.0).abs() < 1e-9, "{len}");
     }
-    // The cube's node scales by 100: world-space vertices are about 100 from the centre.
+    // The cube (vertices 0.01 from its centre) is drawn by its node, which scales it by 100.
     let p = points(&m["positions"]);
-    assert!(p.iter().flatten().any(|x| x.abs() > 50.0));
+    assert!(p.iter().flatten().any(|x| x.abs() > 0.5));
+    assert!(p.iter().flatten().all(|x| x.abs() < 3.0));
     // The table has one row per vertex and a header.
     let table = ok(&["skin", f, "--time", "0.5"]);
     assert_eq!(table.lines().count(), 25);
