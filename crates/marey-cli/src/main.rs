@@ -10,7 +10,7 @@
 //! - `marey fk FILE [--clip C] [--fps F] --out FILE.npy|.csv|.json`: world positions of every
 //!   joint on every frame.
 //! - `marey skin FILE [--clip C] --time T [--method lbs|dqs|cor] [--format json|table] [--out
-//!   FILE.obj|.ply]`: every mesh primitive deformed, in world space.
+//!   FILE.obj|.ply|.glb]`: every mesh primitive deformed, in world space.
 //!
 //! Nodes are listed by their index in the file (glTF node index; BVH joint order with End Sites
 //! as joints named `<parent>_end`). Wherever a command takes a joint it accepts a name or `#N`
@@ -106,7 +106,7 @@ enum Command {
     },
     /// Every mesh primitive deformed at one clip time (skinning, morph targets), in world space
     /// as a renderer draws it: JSON `{"meshes": [{"node", "primitive", "positions", "normals"}]}`,
-    /// a table, or an .obj / .ply file.
+    /// a table, or an .obj / .ply / .glb file.
     Skin {
         /// A .gltf or .glb file.
         file: PathBuf,
@@ -122,7 +122,7 @@ enum Command {
         /// Output format (default: a table, or a one-line summary with --out).
         #[arg(long, value_enum)]
         format: Option<Format>,
-        /// Also write the deformed meshes to this .obj or .ply file (atomically).
+        /// Also write the deformed meshes to this .obj, .ply or .glb file (atomically).
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
     },

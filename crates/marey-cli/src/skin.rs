@@ -5,8 +5,8 @@
 //! JSON (stable): `{"meshes": [{"node": I, "primitive": K, "positions": [[x, y, z], ...],
 //! "normals": [[x, y, z], ...]}]}`, one item per node and primitive in node order, `normals`
 //! empty for a primitive without normals. `--out` writes Wavefront OBJ (one `o node_I_primitive_K`
-//! object each, `v`, `vn`, 1-based `f`) or ASCII PLY (every primitive merged; normals when all
-//! have them), atomically.
+//! object each, `v`, `vn`, 1-based `f`), ASCII PLY (every primitive merged; normals when all
+//! have them) or `.glb` (one static mesh per primitive, single precision), atomically.
 
 use std::fmt::Write as _;
 use std::io::Write;
@@ -206,7 +206,7 @@ pub fn run(
     }
     let method = marey_io::method_from_name(method).map_err(|m| user_error(path, m))?;
     let ext = match dest {
-        Some(d) => Some(check_extension(d, &["obj", "ply"])?),
+        Some(d) => Some(check_extension(d, &["obj", "ply", "glb"])?),
         None => None,
     };
     let scene = load(path)?;
@@ -219,12 +219,28 @@ pub fn run(
         let name = clip.map_or("(rest pose)".to_string(), |c| {
             scene.clips[c].name().to_string()
         });
-        let text = if ext == "obj" {
-            obj(&posed, path, &name, time)
-        } else {
-            ply(&posed, path)
+        let bytes = match ext.as_str() {
+            "obj" => obj(&posed, path, &name, time).into_bytes(),
+            "ply" => ply(&posed, path).into_bytes(),
+            _ => {
+                let names: Vec<String> = posed
+                    .iter()
+                    .map(|p| format!("node_{}_primitive_{}", p.node, p.primitive))
+                    .collect();
+                let meshes: Vec<marey_io::StaticMesh<'_>> = posed
+                    .iter()
+                    .zip(&names)
+                    .map(|(p, name)| marey_io::StaticMesh {
+                        name,
+                        positions: &p.positions,
+                        normals: &p.normals,
+                        triangles: &p.triangles,
+                    })
+                    .collect();
+                marey_io::static_meshes_to_glb(&meshes, d).map_err(crate::io_error)?
+            }
         };
-        marey_io::write_atomic(d, text.as_bytes()).map_err(crate::io_error)?;
+        marey_io::write_atomic(d, &bytes).map_err(crate::io_error)?;
     }
     match (format, dest) {
         (Some(Format::Json), _) => out.write_all(json(&posed)?.as_bytes())?,

@@ -177,6 +177,18 @@ fn obj_and_ply_are_written_and_read_back() {
         .collect();
     assert!(max_diff(&pv, &want) < 1e-9);
     assert!(lines[1728].starts_with("3 "));
+
+    // .glb: a static mesh in single precision, read back by marey's own reader.
+    let glbp = dir.join("fox.glb");
+    ok(&["skin", f, "--clip", "Walk", "--time", "0.25", "--out", glbp.to_str().unwrap()]);
+    let back = marey_io::load(&glbp).unwrap_or_else(|e| panic!("{e}"));
+    assert!(back.warnings.is_empty(), "{:?}", back.warnings);
+    assert_eq!(back.meshes.len(), 1);
+    let p = &back.meshes[0].primitives[0];
+    assert_eq!((p.vertex_count, p.triangles.len()), (1728, 576));
+    let size = want.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
+    assert!(max_diff(&p.positions, &want) <= 1e-7 * size);
+    assert!(back.skins.is_empty() && back.clips.is_empty());
 }
 
 /// Exit 1, one line naming the file and the problem, nothing on stdout, nothing written.

@@ -33,6 +33,7 @@
 
 mod accessor;
 mod mesh;
+mod mesh_write;
 mod read;
 mod write;
 
@@ -41,6 +42,7 @@ use std::path::Path;
 use crate::error::Result;
 use crate::scene::Scene;
 
+pub use mesh_write::{static_meshes_to_glb, StaticMesh};
 pub use write::{save_gltf, to_glb, GltfWriteOptions};
 
 /// Reads a glTF 2.0 file (`.gltf` or `.glb`, told apart by content) into a [`Scene`].

@@ -344,7 +344,13 @@ pub fn to_glb(
     skins: &[Skin],
 ) -> Result<(Vec<u8>, Vec<String>)> {
     let (doc, bin, warnings) = build(skeleton, clips, skins, "marey-io")?;
-    let mut js = serde_json::to_vec(&doc).unwrap_or_default();
+    let out = container(&doc, bin);
+    Ok((out, warnings))
+}
+
+/// The GLB container of a document and its binary buffer.
+pub(crate) fn container(doc: &Value, bin: Vec<u8>) -> Vec<u8> {
+    let mut js = serde_json::to_vec(doc).unwrap_or_default();
     while js.len() & 3 != 0 {
         js.push(b' ');
     }
@@ -366,7 +372,7 @@ pub fn to_glb(
         out.extend_from_slice(&0x004E_4942u32.to_le_bytes());
         out.extend_from_slice(&binp);
     }
-    Ok((out, warnings))
+    out
 }
 
 /// Writes `skeleton` (as nodes: node `i` = raw joint `i`), `clips` (as animations) and `skins`
