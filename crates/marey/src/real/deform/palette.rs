@@ -14,6 +14,10 @@ pub enum Method {
     /// Dual quaternion skinning (Kavan et al. 2007/2008), scale and shear by the two-phase
     /// method (see [`dqs`](super::dqs)): no candy-wrapper collapse, some bulging at bent joints.
     DualQuat,
+    /// Optimised centres of rotation (Le and Hodgins 2016, see [`cor`](super::cor)): rotations
+    /// blended as quaternions about each vertex's precomputed centre, which moves by linear
+    /// blending. Needs [`SkinnedMesh::with_centers_of_rotation`](super::SkinnedMesh::with_centers_of_rotation).
+    CenterOfRotation,
 }
 
 /// One frame's skinning palette for a [`Method`]: built once per frame from the skinning matrices
@@ -23,6 +27,8 @@ pub enum Method {
 pub struct Palette {
     pub(super) method: Method,
     pub(super) matrices: Vec<Mat4>,
+    /// The rows `(aᵢ₀, aᵢ₁, aᵢ₂, tᵢ)` of each matrix's affine part (the fast paths' layout).
+    pub(super) rows: Vec<[Vec4; 3]>,
     /// The rigid parts `[Rᵢ | tᵢ]` (all methods but `Linear`).
     pub(super) dqs: Vec<DualQuat>,
     /// The stretches `Sᵢ = Rᵢᵀ Aᵢ`, columns with `w = 0` (all methods but `Linear`).
@@ -43,6 +49,7 @@ impl Palette {
         Palette {
             method,
             matrices: vec![Mat4::IDENTITY; num_joints],
+            rows: vec![[Vec4::X, Vec4::Y, Vec4::Z]; num_joints],
             dqs: vec![DualQuat::IDENTITY; split],
             stretch: vec![[Vec4::X, Vec4::Y, Vec4::Z]; split],
             has_stretch: false,
@@ -74,6 +81,9 @@ impl Palette {
     /// [`update`](Self::update) after its checks.
     pub(super) fn convert(&mut self, matrices: &[Mat4]) {
         self.matrices.copy_from_slice(matrices);
+        for (r, m) in self.rows.iter_mut().zip(matrices) {
+            *r = [m.row(0), m.row(1), m.row(2)];
+        }
         if self.method == Method::Linear {
             return;
         }
