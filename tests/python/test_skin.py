@@ -121,8 +121,9 @@ def test_morph_targets_applied_rigidly() -> None:
     p2, _ = cube.deform(clip.sample(times), morph_weights=w)
     np.testing.assert_allclose(p2, p, rtol=0, atol=1e-12)
     # Every method deforms a rigid surface the same way.
-    p3, _ = cube.deform(clip, times, method="dqs")
-    np.testing.assert_allclose(p3, p, rtol=0, atol=1e-9 * np.abs(want).max())
+    for method in ("dqs", "cor"):
+        p3, _ = cube.deform(clip, times, method=method)
+        np.testing.assert_allclose(p3, p, rtol=0, atol=1e-9 * np.abs(want).max())
 
 
 def test_morph_target_names() -> None:
@@ -138,8 +139,8 @@ def test_errors() -> None:
     walk = scene.clips["Walk"]
     with pytest.raises(ValueError, match="unknown method"):
         fox.deform(walk, 0.5, method="slerp")
-    with pytest.raises(ValueError, match="cor"):
-        fox.deform(walk, 0.5, method="cor")
+    with pytest.raises(TypeError, match="method"):
+        fox.deform(walk, 0.5, method=1)  # type: ignore[arg-type]
     with pytest.raises(ValueError, match="time"):
         fox.deform(walk, [0.0, np.nan])
     with pytest.raises(TypeError):
@@ -232,8 +233,8 @@ def tube_gltf(tmp: pathlib.Path) -> pathlib.Path:
 
 def test_candy_wrapper(tmp_path: pathlib.Path) -> None:
     """Joint B twisted 180 degrees about the tube's axis: linear blending collapses the middle
-    ring (where A and B weigh half each) to a point; dual quaternions keep its radius. Vertices
-    bound to one joint move rigidly under both methods, identically."""
+    ring (where A and B weigh half each) to a point; dual quaternions and centres of rotation keep
+    its radius. Vertices bound to one joint move rigidly under every method, identically."""
     scene = marey.load(tube_gltf(tmp_path))
     (tube,) = scene.surfaces
     assert tube.is_skinned and tube.num_vertices == 72
@@ -254,3 +255,6 @@ def test_candy_wrapper(tmp_path: pathlib.Path) -> None:
     np.testing.assert_allclose(dqs[rigid], lbs[rigid], atol=1e-12)
     assert dn is not None
     np.testing.assert_allclose(np.linalg.norm(dn, axis=-1), 1.0, atol=1e-12)
+    cor, _ = tube.deform(pose, method="cor")
+    np.testing.assert_allclose(radius(cor), 1.0, atol=1e-6)
+    np.testing.assert_allclose(cor[rigid], lbs[rigid], atol=1e-12)

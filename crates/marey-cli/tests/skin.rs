@@ -77,6 +77,14 @@ fn json_shape_and_fox_answer_key() {
     let dq = points(&dq["meshes"][0]["positions"]);
     let d = max_diff(&dq, &got);
     assert!(d > 0.0 && d < 0.1 * size, "{d}");
+    // So do centres of rotation.
+    let out = ok(&[
+        "skin", f, "--clip", "Walk", "--time", "0.5", "--method", "cor", "--format", "json",
+    ]);
+    let cor: Value = serde_json::from_str(&out).unwrap();
+    let cor = points(&cor["meshes"][0]["positions"]);
+    let d = max_diff(&cor, &got);
+    assert!(d > 0.0 && d < 0.1 * size, "{d}");
 }
 
 #[test]
@@ -180,7 +188,16 @@ fn obj_and_ply_are_written_and_read_back() {
 
     // .glb: a static mesh in single precision, read back by marey's own reader.
     let glbp = dir.join("fox.glb");
-    ok(&["skin", f, "--clip", "Walk", "--time", "0.25", "--out", glbp.to_str().unwrap()]);
+    ok(&[
+        "skin",
+        f,
+        "--clip",
+        "Walk",
+        "--time",
+        "0.25",
+        "--out",
+        glbp.to_str().unwrap(),
+    ]);
     let back = marey_io::load(&glbp).unwrap_or_else(|e| panic!("{e}"));
     assert!(back.warnings.is_empty(), "{:?}", back.warnings);
     assert_eq!(back.meshes.len(), 1);
@@ -216,7 +233,6 @@ fn user_errors() {
         &["skin", f, "--time", "0", "--method", "slerp"],
         &[f, "unknown method", "lbs"],
     );
-    fails(&["skin", f, "--time", "0", "--method", "cor"], &[f, "cor"]);
     fails(&["skin", f, "--time", "nan"], &[f, "--time"]);
     fails(
         &["skin", f, "--time", "0", "--clip", "Fly"],

@@ -25,7 +25,7 @@
 //! ```
 
 use marey::f64::anim::{local_to_model, Clip, Skeleton, Skin, Transform};
-use marey::f64::deform::{skin_frames, Method, MorphTarget, RawMesh, SkinnedMesh};
+use marey::f64::deform::{skin_frames, CorOptions, Method, MorphTarget, RawMesh, SkinnedMesh};
 use marey::f64::{Mat4, Vec3, Vec4};
 use marey::{Error as EngineError, Result as EngineResult};
 
@@ -65,6 +65,9 @@ pub struct Surface {
     pub mesh: SkinnedMesh,
     /// Morph weights when no clip animates the node: the mesh's `weights`, or zeros.
     pub default_weights: Vec<f64>,
+    /// `mesh` with its centres of rotation, computed on first use of
+    /// [`Method::CenterOfRotation`] ([`CorOptions::default`]).
+    centered: std::sync::OnceLock<SkinnedMesh>,
 }
 
 impl Scene {
@@ -137,6 +140,7 @@ impl Scene {
                     placement,
                     mesh: engine_mesh,
                     default_weights: mesh.default_weights(),
+                    centered: std::sync::OnceLock::new(),
                 });
             }
         }
@@ -145,6 +149,30 @@ impl Scene {
 }
 
 impl Surface {
+    /// The engine mesh and method that deform the surface with `method`: the mesh with its
+    /// centres of rotation for [`Method::CenterOfRotation`] (computed once, on first use, with
+    /// [`CorOptions::default`]); a rigid surface is the same under every method and uses
+    /// [`Method::Linear`] for it.
+    ///
+    /// # Errors
+    /// The engine's errors computing the centres.
+    pub fn mesh_for(&self, method: Method) -> EngineResult<(&SkinnedMesh, Method)> {
+        if method != Method::CenterOfRotation {
+            return Ok((&self.mesh, method));
+        }
+        if !self.is_skinned() {
+            return Ok((&self.mesh, Method::Linear));
+        }
+        if let Some(m) = self.centered.get() {
+            return Ok((m, method));
+        }
+        let m = self
+            .mesh
+            .clone()
+            .with_centers_of_rotation(&CorOptions::default())?;
+        Ok((self.centered.get_or_init(|| m), method))
+    }
+
     /// The palette size: the skin's joint count, or 1 for a rigid surface.
     #[must_use]
     pub fn palette_size(&self) -> usize {
@@ -258,15 +286,8 @@ impl Surface {
             self.matrices(&models, &mut mats[f * j..][..j])?;
             self.morph_weights(clip, t, &mut weights[f * k..][..k])?;
         }
-        skin_frames(
-            &self.mesh,
-            method,
-            &mats,
-            &weights,
-            positions,
-            normals,
-            &mut [],
-        )
+        let (mesh, method) = self.mesh_for(method)?;
+        skin_frames(mesh, method, &mats, &weights, positions, normals, &mut [])
     }
 
     /// As [`deform_times`](Self::deform_times) for given local poses: `poses` holds `F` frames of
@@ -314,15 +335,8 @@ impl Surface {
             }
             morph_weights.to_vec()
         };
-        skin_frames(
-            &self.mesh,
-            method,
-            &mats,
-            &weights,
-            positions,
-            normals,
-            &mut [],
-        )
+        let (mesh, method) = self.mesh_for(method)?;
+        skin_frames(mesh, method, &mats, &weights, positions, normals, &mut [])
     }
 }
 
@@ -339,10 +353,7 @@ pub fn method_from_name(name: &str) -> std::result::Result<Method, String> {
     match name.to_ascii_lowercase().as_str() {
         "lbs" | "linear" => Ok(Method::Linear),
         "dqs" | "dualquat" => Ok(Method::DualQuat),
-        "cor" => Err(
-            "method \"cor\" (optimised centres of rotation) is not in this build of the engine yet"
-                .into(),
-        ),
+        "cor" | "centerofrotation" => Ok(Method::CenterOfRotation),
         _ => Err(format!(
             "unknown method {name:?}: expected one of {}",
             METHOD_NAMES.join(", ")

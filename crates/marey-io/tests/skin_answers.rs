@@ -258,3 +258,58 @@ fn morph_weights_are_sampled_and_applied() {
         }
     }
 }
+
+/// Dual quaternions and centres of rotation on the same files: every vertex bound to a single
+/// joint moves exactly as under linear blending (rigidly), all finite, and the rest within a
+/// quarter of the mesh's size of it (SimpleSkin's 90-degree bend, where linear blending thins the
+/// joint, is the largest: 10% for dual quaternions).
+#[test]
+fn dqs_and_cor_agree_with_lbs_on_rigid_vertices() {
+    let Some(data) = common::data_dir() else {
+        return;
+    };
+    let key: Value = serde_json::from_slice(
+        &std::fs::read(data.join("answers/gltf-skinned-three-r187.json")).unwrap(),
+    )
+    .unwrap();
+    for case in key["cases"].as_array().unwrap() {
+        let file = case["file"].as_str().unwrap();
+        let s = load(&data.join(file));
+        let clip = &s.clips[s.find_clip(case["clip"].as_str().unwrap()).unwrap()];
+        let t = case["time"].as_f64().unwrap();
+        for surf in s.surfaces().unwrap().iter().filter(|x| x.is_skinned()) {
+            let v = surf.mesh.num_vertices();
+            let run = |m: Method| {
+                let mut p = vec![Vec3::ZERO; v];
+                surf.deform_times(&s.skeleton, Some(clip), &[t], m, &mut p, &mut [])
+                    .unwrap();
+                p
+            };
+            let lbs = run(Method::Linear);
+            let scale = size(&lbs);
+            let p = &s.meshes[surf.mesh_index].primitives[surf.primitive];
+            let single: Vec<usize> = (0..v)
+                .filter(|&i| {
+                    p.influences
+                        .vertex(i)
+                        .1
+                        .iter()
+                        .filter(|&&w| w > 0.0)
+                        .count()
+                        == 1
+                })
+                .collect();
+            for m in [Method::DualQuat, Method::CenterOfRotation] {
+                let got = run(m);
+                assert!(got.iter().all(|x| x.is_finite()), "{file} {m:?}");
+                for &i in &single {
+                    let d = (got[i] - lbs[i]).abs().max_element();
+                    assert!(d <= 1e-9 * scale, "{file} {m:?} vertex {i}: {d}");
+                }
+                let d = max_diff(&got, &lbs);
+                println!("{file} {m:?}: {} single-joint vertices equal, max difference from LBS {:.2e} of size", single.len(), d / scale);
+                assert!(d <= 0.25 * scale, "{file} {m:?}: {d}");
+            }
+        }
+    }
+}

@@ -42,7 +42,9 @@ pub fn static_meshes_to_glb(meshes: &[StaticMesh<'_>], name: &std::path::Path) -
         while bin.len() & 3 != 0 {
             bin.push(0);
         }
-        views.push(json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len(), "target": target}));
+        views.push(
+            json!({"buffer": 0, "byteOffset": offset, "byteLength": bytes.len(), "target": target}),
+        );
         let mut acc = acc;
         acc["bufferView"] = json!(views.len() - 1);
         accessors.push(acc);
