@@ -258,3 +258,8 @@ def test_candy_wrapper(tmp_path: pathlib.Path) -> None:
     cor, _ = tube.deform(pose, method="cor")
     np.testing.assert_allclose(radius(cor), 1.0, atol=1e-6)
     np.testing.assert_allclose(cor[rigid], lbs[rigid], atol=1e-12)
+
+
+def test_bvh_has_no_surfaces() -> None:
+    scene = marey.load(need(DATA / "bvh" / "bvhio" / "example.bvh"))
+    assert scene.surfaces == []

@@ -3,7 +3,9 @@
 //! Animation files in and out for [marey]: BVH motion capture (a hand-written reader and
 //! writer, [`bvh`]) and glTF 2.0 (via the `gltf` crate's document model, [`gltf`]), both
 //! imported into one [`Scene`] of engine types (`marey::f64::anim`: a skeleton over every node,
-//! clips by name and index, skins) with the warnings found.
+//! clips by name and index, skins) with the warnings found, and glTF meshes ([`mesh`]: positions,
+//! normals, tangents, triangles, every joint-influence set, morph targets) ready for the engine's
+//! skinning as [`Surface`]s ([`deform`]).
 //!
 //! ```no_run
 //! let scene = marey_io::load("Fox.glb")?;
