@@ -16,12 +16,11 @@
 //! let scene = marey_io::load("Fox.glb")?;
 //! let walk = scene.clip("Walk");
 //! for s in scene.surfaces()? {
-//!     let v = s.mesh.num_vertices();
-//!     let mut positions = vec![marey::f64::Vec3::ZERO; 2 * v];
-//!     s.deform_times(&scene.skeleton, walk, &[0.5, 1.0], Method::Linear, &mut positions, &mut [])
-//!         .map_err(|e| marey_io::Error::Unsupported { path: "Fox.glb".into(), message: e.to_string() })?;
+//!     // Two frames, world space: frame f is positions[f * V..][..V].
+//!     let mut positions = vec![marey::f64::Vec3::ZERO; 2 * s.mesh.num_vertices()];
+//!     s.deform_times(&scene.skeleton, walk, &[0.5, 1.0], Method::DualQuat, &mut positions, &mut [])?;
 //! }
-//! # Ok::<(), marey_io::Error>(())
+//! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
 use marey::f64::anim::{local_to_model, Clip, Skeleton, Skin, Transform};

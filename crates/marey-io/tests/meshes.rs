@@ -582,3 +582,61 @@ fn malformed_meshes_are_errors_naming_file_and_pointer() {
         assert!(e.to_string().contains(pointer.as_str()), "{e}");
     }
 }
+
+/// Damaged copies of real files (digits of the JSON changed, bytes of the binary chunk
+/// replaced): each loads or fails with an error naming the file, and none panics.
+#[test]
+fn damaged_real_files_never_panic() {
+    let Some(data) = common::data_dir() else {
+        return;
+    };
+    let mut seed = 0x2545_f491_4f6c_dd1du64;
+    let mut next = move || {
+        seed ^= seed << 13;
+        seed ^= seed >> 7;
+        seed ^= seed << 17;
+        seed
+    };
+    for f in [
+        "khronos-sample-models/via-bevy/Fox.glb",
+        "khronos-sample-models/via-raylib/AnimatedMorphCube.glb",
+    ] {
+        let bytes = std::fs::read(data.join(f)).unwrap();
+        let json_len = u32::from_le_bytes(bytes[12..16].try_into().unwrap()) as usize;
+        let digits: Vec<usize> = (20..20 + json_len)
+            .filter(|&i| bytes[i].is_ascii_digit())
+            .collect();
+        let (mut errors, mut loaded) = (0, 0);
+        for round in 0..300 {
+            let mut b = bytes.clone();
+            for _ in 0..1 + next() % 3 {
+                if round % 2 == 0 {
+                    let i = digits[next() as usize % digits.len()];
+                    b[i] = b'0' + (next() % 10) as u8;
+                } else {
+                    let i = 20 + json_len + 8 + next() as usize % (b.len() - json_len - 28);
+                    b[i] = (next() & 0xff) as u8;
+                }
+            }
+            match std::panic::catch_unwind(|| marey_io::load_gltf_bytes(&b, "damaged.glb")) {
+                Err(_) => panic!("{f} round {round}: panicked"),
+                Ok(Ok(s)) => {
+                    // Whatever loads also deforms (or refuses to) without panicking.
+                    for surf in s.surfaces().into_iter().flatten() {
+                        let mut p = vec![marey::f64::Vec3::ZERO; surf.mesh.num_vertices()];
+                        let clip = s.clips.first();
+                        let m = marey::f64::deform::Method::DualQuat;
+                        let _ = surf.deform_times(&s.skeleton, clip, &[0.3], m, &mut p, &mut []);
+                    }
+                    loaded += 1;
+                }
+                Ok(Err(e)) => {
+                    assert!(e.to_string().starts_with("damaged.glb"), "{e}");
+                    errors += 1;
+                }
+            }
+        }
+        println!("{f}: {loaded} loaded, {errors} refused");
+        assert!(errors > 0);
+    }
+}
