@@ -1,19 +1,24 @@
 //! glTF meshes: attributes, triangles, every set of joint influences and morph targets, each
 //! accessor's type, component type, count and values checked against the spec (§3.7.2).
+//! Joint influences are in [`influences`], triangles in [`triangles`].
+
+mod influences;
+mod triangles;
+
+pub(crate) use influences::check_joints;
+use influences::normalise;
 
 use std::collections::BTreeMap;
 use std::path::Path;
 
 use gltf::json;
 use json::accessor::{ComponentType, Type};
-use json::mesh::{Mode, Semantic};
+use json::mesh::Semantic;
 use json::validation::Checked;
-use marey::f64::anim::Skin;
 
 use super::accessor::{self, Buffers};
 use crate::error::{Error, Result};
-use crate::mesh::{Influences, Mesh, MorphTarget, Primitive, Topology, WEIGHT_SUM_TOLERANCE};
-use crate::scene::MeshInstance;
+use crate::mesh::{Mesh, MorphTarget, Primitive};
 
 /// Accessor formats: component types with whether they must be `normalized`.
 type Formats = &'static [(ComponentType, bool)];
@@ -245,175 +250,6 @@ impl Reader<'_, '_> {
         prim.morph_targets = prim.targets.len();
         Ok(prim)
     }
-
-    /// Every `JOINTS_n`/`WEIGHTS_n` set into `prim.influences`, weights normalised; `JOINTS_0`
-    /// and `WEIGHTS_0` as stored into `prim.joints` and `prim.weights`.
-    fn influences(
-        &mut self,
-        prim: &mut Primitive,
-        joints: &BTreeMap<u32, json::Index<json::Accessor>>,
-        weights: &BTreeMap<u32, json::Index<json::Accessor>>,
-        aptr: &str,
-    ) -> Result<()> {
-        let vc = prim.vertex_count;
-        for (set, other, (name, missing)) in [
-            (joints, weights, ("JOINTS", "WEIGHTS")),
-            (weights, joints, ("WEIGHTS", "JOINTS")),
-        ] {
-            for (k, &n) in set.keys().enumerate() {
-                if n as usize != k {
-                    return Err(self.err(
-                        &format!("{aptr}/{name}_{n}"),
-                        format!("{name}_{n} without {name}_{k}: sets must be numbered from 0 without gaps"),
-                    ));
-                }
-                if !other.contains_key(&n) {
-                    return Err(self.err(
-                        &format!("{aptr}/{name}_{n}"),
-                        format!("{name}_{n} without {missing}_{n}"),
-                    ));
-                }
-            }
-        }
-        let sets = joints.len();
-        if sets == 0 {
-            return Ok(());
-        }
-        let k = 4 * sets;
-        let mut inf = Influences {
-            per_vertex: k,
-            joints: vec![0; vc * k],
-            weights: vec![0.0; vc * k],
-        };
-        for s in 0..sets as u32 {
-            let jptr = format!("{aptr}/JOINTS_{s}");
-            let wptr = format!("{aptr}/WEIGHTS_{s}");
-            let ja = joints[&s].value();
-            let j = self.read(ja, &jptr, Type::Vec4, JOINTS_U32, Some(vc))?;
-            if self
-                .read_format(ja)
-                .is_some_and(|c| !JOINTS.iter().any(|f| f.0 == c))
-            {
-                self.warnings.push(format!(
-                    "{}: {jptr}: UNSIGNED_INT joint indices (glTF 2.0 allows UNSIGNED_BYTE and \
-                     UNSIGNED_SHORT); accepted",
-                    self.path.display()
-                ));
-            }
-            let w = self.read(weights[&s].value(), &wptr, Type::Vec4, WEIGHTS, Some(vc))?;
-            if let Some(i) = w.iter().position(|&x| x < 0.0) {
-                return Err(self.err(
-                    &wptr,
-                    format!(
-                        "vertex {} has the weight {}: weights must not be negative",
-                        i / 4,
-                        w[i]
-                    ),
-                ));
-            }
-            let s = s as usize;
-            for v in 0..vc {
-                for c in 0..4 {
-                    inf.joints[v * k + 4 * s + c] = j[4 * v + c] as u32;
-                    inf.weights[v * k + 4 * s + c] = w[4 * v + c];
-                }
-            }
-            if s == 0 {
-                prim.joints = j
-                    .chunks_exact(4)
-                    .map(|c| [c[0] as u32, c[1] as u32, c[2] as u32, c[3] as u32])
-                    .collect();
-                prim.weights = w
-                    .chunks_exact(4)
-                    .map(|c| [c[0], c[1], c[2], c[3]])
-                    .collect();
-            }
-        }
-        prim.influences = inf;
-        Ok(())
-    }
-
-    /// `prim.triangles` from the `indices` accessor (or `0, 1, 2, ...`) and the mode.
-    fn triangles(
-        &mut self,
-        prim: &mut Primitive,
-        p: &json::mesh::Primitive,
-        pptr: &str,
-    ) -> Result<()> {
-        let Checked::Valid(mode) = p.mode else {
-            return Err(self.err(&format!("{pptr}/mode"), "unknown mode: expected 0 to 6"));
-        };
-        prim.topology = match mode {
-            Mode::Triangles => Topology::Triangles,
-            Mode::TriangleStrip => Topology::TriangleStrip,
-            Mode::TriangleFan => Topology::TriangleFan,
-            Mode::Points => Topology::Points,
-            Mode::Lines => Topology::Lines,
-            Mode::LineLoop => Topology::LineLoop,
-            Mode::LineStrip => Topology::LineStrip,
-        };
-        let vc = prim.vertex_count;
-        let iptr = format!("{pptr}/indices");
-        let idx: Vec<u32> = match p.indices {
-            Some(a) => {
-                let v = self.read(a.value(), &iptr, Type::Scalar, INDICES, None)?;
-                if let Some(k) = v.iter().position(|&i| i >= vc as f64) {
-                    return Err(self.err(
-                        &iptr,
-                        format!(
-                            "index {k} is {}: expected below the vertex count {vc}",
-                            v[k]
-                        ),
-                    ));
-                }
-                v.into_iter().map(|i| i as u32).collect()
-            }
-            None => (0..vc as u32).collect(),
-        };
-        if !prim.topology.is_triangles() {
-            return Ok(());
-        }
-        let n = idx.len();
-        let what = if p.indices.is_some() {
-            "indices"
-        } else {
-            "vertices"
-        };
-        let bad = match prim.topology {
-            Topology::Triangles => !n.is_multiple_of(3),
-            _ => n != 0 && n < 3,
-        };
-        if bad {
-            let ptr = if p.indices.is_some() {
-                iptr
-            } else {
-                format!("{pptr}/attributes")
-            };
-            return Err(self.err(
-                &ptr,
-                format!(
-                    "{n} {what} for mode {}: expected {}",
-                    prim.topology.name(),
-                    if prim.topology == Topology::Triangles {
-                        "a multiple of 3"
-                    } else {
-                        "0 or at least 3"
-                    }
-                ),
-            ));
-        }
-        let nt = n.saturating_sub(2);
-        prim.triangles = match prim.topology {
-            Topology::Triangles => idx.chunks_exact(3).map(|c| [c[0], c[1], c[2]]).collect(),
-            // §3.7.2.1: p_i = {v_i, v_{i+(1+i%2)}, v_{i+(2-i%2)}}.
-            Topology::TriangleStrip => (0..nt)
-                .map(|i| [idx[i], idx[i + 1 + i % 2], idx[i + 2 - i % 2]])
-                .collect(),
-            // p_i = {v_{i+1}, v_{i+2}, v_0}.
-            _ => (0..nt).map(|i| [idx[i + 1], idx[i + 2], idx[0]]).collect(),
-        };
-        Ok(())
-    }
 }
 
 fn components(t: Type) -> usize {
@@ -424,43 +260,6 @@ fn components(t: Type) -> usize {
         Type::Vec4 | Type::Mat2 => 4,
         Type::Mat3 => 9,
         Type::Mat4 => 16,
-    }
-}
-
-/// Normalises each vertex's weights to sum 1 (a vertex summing to 0 gets weight 1 on its first
-/// joint), reporting the vertices whose stored sum was off.
-fn normalise(prim: &mut Primitive, ptr: &str, file: &str, warnings: &mut Vec<String>) {
-    let k = prim.influences.per_vertex;
-    if k == 0 {
-        return;
-    }
-    let (mut off, mut zero, mut worst) = (0usize, 0usize, (1.0f64, 0usize));
-    for (v, w) in prim.influences.weights.chunks_exact_mut(k).enumerate() {
-        let sum: f64 = w.iter().sum();
-        if (sum - 1.0).abs() > WEIGHT_SUM_TOLERANCE {
-            off += 1;
-            if (sum - 1.0).abs() > (worst.0 - 1.0).abs() {
-                worst = (sum, v);
-            }
-        }
-        if sum > 0.0 {
-            w.iter_mut().for_each(|x| *x /= sum);
-        } else {
-            zero += 1;
-            w[0] = 1.0;
-        }
-    }
-    if off > 0 {
-        let zeros = if zero > 0 {
-            format!("; {zero} of them sum to 0 and are bound to their first joint")
-        } else {
-            String::new()
-        };
-        warnings.push(format!(
-            "{file}: {ptr}: {off} of {} vertices have weights that do not sum to 1 (worst: vertex {} \
-             sums to {:.6}){zeros}; normalised",
-            prim.vertex_count, worst.1, worst.0
-        ));
     }
 }
 
@@ -565,65 +364,4 @@ fn target_names(
             mesh.num_targets()
         )),
     }
-}
-
-/// Checks the joint indices of skinned primitives against the skins they are drawn with: an
-/// index with a non-zero weight past the skin's joints is an error; one with zero weight is
-/// replaced by 0 (reported).
-pub(crate) fn check_joints(
-    path: &Path,
-    meshes: &mut [Mesh],
-    instances: &[MeshInstance],
-    skins: &[Skin],
-    file: &str,
-    warnings: &mut Vec<String>,
-) -> Result<()> {
-    for inst in instances {
-        let (Some(si), Some(mesh)) = (inst.skin, meshes.get_mut(inst.mesh)) else {
-            continue;
-        };
-        let Some(skin) = skins.get(si) else { continue };
-        let nj = skin.joints().len();
-        for (pi, p) in mesh.primitives.iter_mut().enumerate() {
-            let k = p.influences.per_vertex;
-            let mut fixed = 0;
-            let inf = &mut p.influences;
-            for (i, (j, &w)) in inf.joints.iter_mut().zip(&inf.weights).enumerate() {
-                if (*j as usize) < nj {
-                    continue;
-                }
-                if w != 0.0 {
-                    return Err(Error::gltf(
-                        path,
-                        format!("/meshes/{}/primitives/{pi}/attributes/JOINTS_{}", inst.mesh, i % k / 4),
-                        format!(
-                            "vertex {} uses joint {j} with weight {w}, but skin {si} (of node {}) has {nj} joints",
-                            i / k,
-                            inst.node
-                        ),
-                    ));
-                }
-                *j = 0;
-                fixed += 1;
-            }
-            if fixed > 0 {
-                for (j, x) in p
-                    .joints
-                    .iter_mut()
-                    .flatten()
-                    .zip(p.weights.iter().flatten())
-                {
-                    if *j as usize >= nj && *x == 0.0 {
-                        *j = 0;
-                    }
-                }
-                warnings.push(format!(
-                    "{file}: /meshes/{}/primitives/{pi}: {fixed} zero-weight influences name joints past \
-                     skin {si}'s {nj}; set to joint 0",
-                    inst.mesh
-                ));
-            }
-        }
-    }
-    Ok(())
 }
