@@ -3,7 +3,9 @@
 //! Animation files in and out for [marey]: BVH motion capture (a hand-written reader and
 //! writer, [`bvh`]) and glTF 2.0 (via the `gltf` crate's document model, [`gltf`]), both
 //! imported into one [`Scene`] of engine types (`marey::f64::anim`: a skeleton over every node,
-//! clips by name and index, skins) with the warnings found.
+//! clips by name and index, skins) with the warnings found, and glTF meshes ([`mesh`]: positions,
+//! normals, tangents, triangles, every joint-influence set, morph targets) ready for the engine's
+//! skinning as [`Surface`]s ([`deform`]).
 //!
 //! ```no_run
 //! let scene = marey_io::load("Fox.glb")?;
@@ -31,8 +33,10 @@ mod atomic;
 mod base64;
 pub mod bvh;
 pub mod convert;
+pub mod deform;
 pub mod error;
 pub mod gltf;
+pub mod mesh;
 pub mod scene;
 
 use std::path::Path;
@@ -40,9 +44,13 @@ use std::path::Path;
 pub use atomic::write_atomic;
 pub use bvh::{Bvh, BvhJoint, BvhJointSpec, BvhLayout, Channel, PositionChannels, PositionMode};
 pub use convert::{bvh_from_scene, convert, load_bvh, resample, save, scene_from_bvh, SaveOptions};
+pub use deform::{method_from_name, Placement, Surface, METHOD_NAMES};
 pub use error::{Error, Result};
-pub use gltf::{load_gltf, load_gltf_bytes, save_gltf, GltfWriteOptions};
-pub use scene::{Mesh, MeshInstance, Primitive, Scene, SceneRoots, Source};
+pub use gltf::{
+    load_gltf, load_gltf_bytes, save_gltf, static_meshes_to_glb, GltfWriteOptions, StaticMesh,
+};
+pub use mesh::{Influences, Mesh, MorphTarget, Primitive, Topology, WEIGHT_SUM_TOLERANCE};
+pub use scene::{MeshInstance, Scene, SceneRoots, Source};
 
 /// Reads any supported file into a [`Scene`]: `.bvh` by extension (position channels read with
 /// [`PositionMode::Replace`]), anything else as glTF (`.gltf` or `.glb`, told apart by content).
