@@ -1,0 +1,49 @@
+#!/usr/bin/env bash
+# The IK comparison (issue 4, item 9), run by hand, not in CI: marey against ikpy (PyPI) and
+# three.js's CCDIKSolver (npm) on the same chains and the same 1000 reachable targets per chain.
+# Installs the peers into bench/ik/.venv and bench/ik/node_modules (both pinned), builds marey's
+# wheel into the same venv, then prints one table (check.py judges every answer the same way).
+#
+#     bash bench/ik/run.sh [--count N] [--ikpy-ball] [--iterations K] [--threads T]
+#
+# --count N      solve only the first N targets with ikpy (it takes seconds per 100), default all
+# --ikpy-ball    also the ball chains with ikpy (three revolutes per joint: minutes)
+# --iterations K three.js's `iteration` per solve (default 100; it stops early only when no link turns)
+# --threads T    marey's batch threads (default 1)
+set -euo pipefail
+cd "$(dirname "$0")"
+COUNT=""
+IKPY_VARIANTS=(hinge)
+ITERATIONS=100
+THREADS=1
+while [ $# -gt 0 ]; do
+    case "$1" in
+        --count) COUNT="--count $2"; shift 2 ;;
+        --ikpy-ball) IKPY_VARIANTS=(hinge ball); shift ;;
+        --iterations) ITERATIONS="$2"; shift 2 ;;
+        --threads) THREADS="$2"; shift 2 ;;
+        *) echo "run.sh: unknown option $1" >&2; exit 1 ;;
+    esac
+done
+
+echo "== peers: ikpy into .venv, three into node_modules (pinned)"
+[ -x .venv/bin/python ] || python3 -m venv .venv
+.venv/bin/pip install -q --disable-pip-version-check -r requirements.txt
+npm ci --silent --no-audit --no-fund
+
+echo "== marey's wheel into .venv"
+rm -rf .wheels
+(cd ../.. && bench/ik/.venv/bin/maturin build --release --locked --quiet -i bench/ik/.venv/bin/python -o bench/ik/.wheels)
+.venv/bin/pip install -q --disable-pip-version-check --force-reinstall --no-deps .wheels/marey-*.whl
+rm -rf .wheels
+
+echo "== targets (seeded), then each solver"
+.venv/bin/python gen_targets.py --out targets.json
+rm -rf results
+.venv/bin/python bench_marey.py targets.json results --threads "$THREADS"
+node bench_three.mjs targets.json results --iterations "$ITERATIONS"
+# shellcheck disable=SC2086
+.venv/bin/python bench_ikpy.py targets.json results --variants "${IKPY_VARIANTS[@]}" $COUNT
+
+echo "== the table ($(uname -m), $(nproc) cores; load $(cut -d' ' -f1-3 /proc/loadavg))"
+.venv/bin/python check.py targets.json results/*.json
