@@ -43,6 +43,71 @@ fn numbers(values: &[f64]) -> Result<String> {
     Ok(serde_json::to_string(values)?.replace(',', ", "))
 }
 
+/// What [`pose_json`] reads of a loaded file: its skeleton and path (for error messages).
+#[derive(Clone, Copy)]
+pub struct SceneView<'a> {
+    /// The skeleton whose nodes are listed.
+    pub skeleton: &'a marey::f64::anim::Skeleton,
+    /// The file, named in errors.
+    pub path: &'a Path,
+}
+
+/// A [`SceneView`] of a loaded scene.
+pub fn scene_view<'a>(scene: &'a marey_io::Scene, path: &'a Path) -> SceneView<'a> {
+    SceneView {
+        skeleton: &scene.skeleton,
+        path,
+    }
+}
+
+/// The JSON object of `marey sample` (the format in the module docs, one line with its newline)
+/// for the nodes `raws` (raw indices, in the order listed) of the pose `local` / `world`
+/// (runtime order). `extra` are more top-level members, `(key, JSON value)`, written between
+/// `"time"` and `"nodes"` (`marey ik` adds `"reached"`, `"error"`, `"iterations"` this way).
+pub fn pose_json(
+    view: SceneView<'_>,
+    clip_name: Option<&str>,
+    time: f64,
+    raws: &[usize],
+    local: &[Transform],
+    world: &[Mat4],
+    extra: &[(&str, String)],
+) -> Result<String> {
+    let sk = view.skeleton;
+    // Written by hand so that the keys keep the documented order.
+    let mut s = String::with_capacity(256 * raws.len() + 64);
+    s.push_str("{\"clip\": ");
+    s.push_str(&serde_json::to_string(&clip_name)?);
+    s.push_str(", \"time\": ");
+    s.push_str(&serde_json::to_string(&time)?);
+    for (key, value) in extra {
+        write!(s, ", {}: {value}", serde_json::to_string(key)?)?;
+    }
+    s.push_str(", \"nodes\": [");
+    for (i, &raw) in raws.iter().enumerate() {
+        let j = sk
+            .from_raw_index(raw)
+            .ok_or_else(|| user_error(view.path, format!("node {raw} is not in the skeleton")))?;
+        let p = &local[j];
+        let parent = sk.parent(j).map_or(-1, |p| sk.raw_index(p) as i64);
+        if i > 0 {
+            s.push_str(", ");
+        }
+        write!(
+            s,
+            "{{\"index\": {raw}, \"name\": {}, \"parent\": {parent}, \"local\": \
+             {{\"translation\": {}, \"rotation\": {}, \"scale\": {}}}, \"world\": {}}}",
+            serde_json::to_string(sk.name(j).unwrap_or(""))?,
+            numbers(&p.translation.to_array())?,
+            numbers(&p.rotation.to_array())?,
+            numbers(&p.scale.to_array())?,
+            numbers(&world[j].to_cols_array())?,
+        )?;
+    }
+    s.push_str("]}\n");
+    Ok(s)
+}
+
 /// Runs `marey sample`.
 pub fn run(
     path: &Path,
@@ -79,32 +144,15 @@ pub fn run(
     let clip_name = clip.map(|c| scene.clips[c].name().to_string());
     match format {
         Format::Json => {
-            // Written by hand so that the keys keep the documented order.
-            let mut s = String::with_capacity(256 * raws.len() + 64);
-            s.push_str("{\"clip\": ");
-            s.push_str(&serde_json::to_string(&clip_name)?);
-            s.push_str(", \"time\": ");
-            s.push_str(&serde_json::to_string(&time)?);
-            s.push_str(", \"nodes\": [");
-            for (i, &raw) in raws.iter().enumerate() {
-                let j = runtime(raw)?;
-                let p = &local[j];
-                let parent = sk.parent(j).map_or(-1, |p| sk.raw_index(p) as i64);
-                if i > 0 {
-                    s.push_str(", ");
-                }
-                write!(
-                    s,
-                    "{{\"index\": {raw}, \"name\": {}, \"parent\": {parent}, \"local\": \
-                     {{\"translation\": {}, \"rotation\": {}, \"scale\": {}}}, \"world\": {}}}",
-                    serde_json::to_string(sk.name(j).unwrap_or(""))?,
-                    numbers(&p.translation.to_array())?,
-                    numbers(&p.rotation.to_array())?,
-                    numbers(&p.scale.to_array())?,
-                    numbers(&world[j].to_cols_array())?,
-                )?;
-            }
-            s.push_str("]}\n");
+            let s = pose_json(
+                scene_view(&scene, path),
+                clip_name.as_deref(),
+                time,
+                &raws,
+                &local,
+                &world,
+                &[],
+            )?;
             out.write_all(s.as_bytes())?;
         }
         Format::Table => {
