@@ -6,7 +6,10 @@ from j(N-1); the rest pose (every angle 0) is straight along +Y. The hinge varia
 about local Z (even i) or local X (odd i) within [-pi/2, pi/2]; the ball variant frees every joint.
 A target is the tip's world position after forward kinematics of angles drawn uniformly within
 the limits, so every target is reachable within the limits (by the hinge chain, hence also by
-the ball chain).
+the ball chain). This is marey's `ik::bench` definition (crates/marey/src/real/ik/bench.rs), with
+the same generator: SplitMix64, `angle = -pi/2 + pi * u`, joints in order, targets in order, so
+that for the same seed the targets are those of `bench_targets(n, count, seed)` and of the
+criterion bench.
 
     python gen_targets.py --out targets.json [--seed 4] [--count 1000] [--lengths 3 7 20]
 """
@@ -16,9 +19,27 @@ from __future__ import annotations
 import argparse
 import json
 import math
-import random
 
 LIMIT = math.pi / 2
+MASK = (1 << 64) - 1
+
+
+class SplitMix64:
+    """SplitMix64 (Steele, Lea and Flood 2014), as marey's `ik::bench::SplitMix64`."""
+
+    def __init__(self, seed: int) -> None:
+        self.state = seed & MASK
+
+    def next_u64(self) -> int:
+        self.state = (self.state + 0x9E3779B97F4A7C15) & MASK
+        z = self.state
+        z = ((z ^ (z >> 30)) * 0xBF58476D1CE4E5B9) & MASK
+        z = ((z ^ (z >> 27)) * 0x94D049BB133111EB) & MASK
+        return z ^ (z >> 31)
+
+    def unit(self) -> float:
+        """A number in [0, 1): the top 53 bits over 2**53."""
+        return (self.next_u64() >> 11) / float(1 << 53)
 
 
 def axis_of(i: int) -> list[float]:
@@ -59,10 +80,10 @@ def main() -> None:
     ap.add_argument("--count", type=int, default=1000)
     ap.add_argument("--lengths", type=int, nargs="+", default=[3, 7, 20])
     args = ap.parse_args()
-    rng = random.Random(args.seed)
     chains = []
     for n in args.lengths:
-        angles = [[rng.uniform(-LIMIT, LIMIT) for _ in range(n)] for _ in range(args.count)]
+        rng = SplitMix64(args.seed)  # one generator per chain length, as bench_targets(n, count, seed)
+        angles = [[-LIMIT + math.pi * rng.unit() for _ in range(n)] for _ in range(args.count)]
         chains.append(
             {
                 "joints": n,
