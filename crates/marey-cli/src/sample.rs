@@ -43,37 +43,40 @@ fn numbers(values: &[f64]) -> Result<String> {
     Ok(serde_json::to_string(values)?.replace(',', ", "))
 }
 
-/// What [`pose_json`] reads of a loaded file: its skeleton and path (for error messages).
+/// A solved or sampled pose of a loaded file, as [`pose_json`] and [`pose_table`] print it.
 #[derive(Clone, Copy)]
-pub struct SceneView<'a> {
-    /// The skeleton whose nodes are listed.
-    pub skeleton: &'a marey::f64::anim::Skeleton,
+pub struct PoseView<'a> {
+    /// The file's scene (its skeleton's nodes are listed).
+    pub scene: &'a marey_io::Scene,
     /// The file, named in errors.
     pub path: &'a Path,
+    /// Local poses, runtime order.
+    pub local: &'a [Transform],
+    /// World matrices, runtime order.
+    pub world: &'a [Mat4],
 }
 
-/// A [`SceneView`] of a loaded scene.
-pub fn scene_view<'a>(scene: &'a marey_io::Scene, path: &'a Path) -> SceneView<'a> {
-    SceneView {
-        skeleton: &scene.skeleton,
-        path,
+impl PoseView<'_> {
+    fn runtime(&self, raw: usize) -> Result<usize> {
+        self.scene
+            .skeleton
+            .from_raw_index(raw)
+            .ok_or_else(|| user_error(self.path, format!("node {raw} is not in the skeleton")))
     }
 }
 
 /// The JSON object of `marey sample` (the format in the module docs, one line with its newline)
-/// for the nodes `raws` (raw indices, in the order listed) of the pose `local` / `world`
-/// (runtime order). `extra` are more top-level members, `(key, JSON value)`, written between
-/// `"time"` and `"nodes"` (`marey ik` adds `"reached"`, `"error"`, `"iterations"` this way).
+/// for the nodes `raws` (raw indices, in the order listed). `extra` are more top-level members,
+/// `(key, JSON value)`, written between `"time"` and `"nodes"` (`marey ik` adds `"reached"`,
+/// `"error"`, `"iterations"` this way).
 pub fn pose_json(
-    view: SceneView<'_>,
+    view: PoseView<'_>,
     clip_name: Option<&str>,
     time: f64,
     raws: &[usize],
-    local: &[Transform],
-    world: &[Mat4],
     extra: &[(&str, String)],
 ) -> Result<String> {
-    let sk = view.skeleton;
+    let sk = &view.scene.skeleton;
     // Written by hand so that the keys keep the documented order.
     let mut s = String::with_capacity(256 * raws.len() + 64);
     s.push_str("{\"clip\": ");
@@ -85,10 +88,8 @@ pub fn pose_json(
     }
     s.push_str(", \"nodes\": [");
     for (i, &raw) in raws.iter().enumerate() {
-        let j = sk
-            .from_raw_index(raw)
-            .ok_or_else(|| user_error(view.path, format!("node {raw} is not in the skeleton")))?;
-        let p = &local[j];
+        let j = view.runtime(raw)?;
+        let p = &view.local[j];
         let parent = sk.parent(j).map_or(-1, |p| sk.raw_index(p) as i64);
         if i > 0 {
             s.push_str(", ");
@@ -101,11 +102,49 @@ pub fn pose_json(
             numbers(&p.translation.to_array())?,
             numbers(&p.rotation.to_array())?,
             numbers(&p.scale.to_array())?,
-            numbers(&world[j].to_cols_array())?,
+            numbers(&view.world[j].to_cols_array())?,
         )?;
     }
     s.push_str("]}\n");
     Ok(s)
+}
+
+/// The table of `marey sample` (a header row, then one row per node of `raws`).
+pub fn pose_table(view: PoseView<'_>, raws: &[usize], out: &mut impl Write) -> Result<()> {
+    let sk = &view.scene.skeleton;
+    let head = format!(
+        "{:>5} {:<24} {:>6}  {:<32} {:<42} {:<32} {:<32}",
+        "index",
+        "name",
+        "parent",
+        "local translation",
+        "local rotation (x, y, z, w)",
+        "local scale",
+        "world position"
+    );
+    writeln!(out, "{}", head.trim_end())?;
+    let v3 = |v: [f64; 3]| format!("{:.6} {:.6} {:.6}", v[0], v[1], v[2]);
+    for &raw in raws {
+        let j = view.runtime(raw)?;
+        let p = &view.local[j];
+        let parent = sk
+            .parent(j)
+            .map_or("-".to_string(), |p| sk.raw_index(p).to_string());
+        let q = p.rotation.to_array();
+        let w = view.world[j].w_axis;
+        let line = format!(
+            "{:>5} {:<24} {:>6}  {:<32} {:<42} {:<32} {:<32}",
+            raw,
+            display_name(view.scene, j),
+            parent,
+            v3(p.translation.to_array()),
+            format!("{:.6} {:.6} {:.6} {:.6}", q[0], q[1], q[2], q[3]),
+            v3(p.scale.to_array()),
+            v3([w.x, w.y, w.z]),
+        );
+        writeln!(out, "{}", line.trim_end())?;
+    }
+    Ok(())
 }
 
 /// Runs `marey sample`.
@@ -137,22 +176,16 @@ pub fn run(
             .collect::<Result<_>>()?
     };
     let (local, world) = pose_at(&scene, path, clip, time)?;
-    let runtime = |raw: usize| {
-        sk.from_raw_index(raw)
-            .ok_or_else(|| user_error(path, format!("node {raw} is not in the skeleton")))
-    };
     let clip_name = clip.map(|c| scene.clips[c].name().to_string());
+    let view = PoseView {
+        scene: &scene,
+        path,
+        local: &local,
+        world: &world,
+    };
     match format {
         Format::Json => {
-            let s = pose_json(
-                scene_view(&scene, path),
-                clip_name.as_deref(),
-                time,
-                &raws,
-                &local,
-                &world,
-                &[],
-            )?;
+            let s = pose_json(view, clip_name.as_deref(), time, &raws, &[])?;
             out.write_all(s.as_bytes())?;
         }
         Format::Table => {
@@ -162,38 +195,7 @@ pub fn run(
                 path.display(),
                 clip_name.map_or("(none: rest pose)".to_string(), |c| format!("{c:?}"))
             )?;
-            let head = format!(
-                "{:>5} {:<24} {:>6}  {:<32} {:<42} {:<32} {:<32}",
-                "index",
-                "name",
-                "parent",
-                "local translation",
-                "local rotation (x, y, z, w)",
-                "local scale",
-                "world position"
-            );
-            writeln!(out, "{}", head.trim_end())?;
-            let v3 = |v: [f64; 3]| format!("{:.6} {:.6} {:.6}", v[0], v[1], v[2]);
-            for &raw in &raws {
-                let j = runtime(raw)?;
-                let p = &local[j];
-                let parent = sk
-                    .parent(j)
-                    .map_or("-".to_string(), |p| sk.raw_index(p).to_string());
-                let q = p.rotation.to_array();
-                let w = world[j].w_axis;
-                let line = format!(
-                    "{:>5} {:<24} {:>6}  {:<32} {:<42} {:<32} {:<32}",
-                    raw,
-                    display_name(&scene, j),
-                    parent,
-                    v3(p.translation.to_array()),
-                    format!("{:.6} {:.6} {:.6} {:.6}", q[0], q[1], q[2], q[3]),
-                    v3(p.scale.to_array()),
-                    v3([w.x, w.y, w.z]),
-                );
-                writeln!(out, "{}", line.trim_end())?;
-            }
+            pose_table(view, &raws, out)?;
         }
     }
     Ok(())
