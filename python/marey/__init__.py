@@ -6,10 +6,12 @@ their namesakes in ``scipy.spatial.transform``, computed by marey's Rust engine;
 """
 
 from . import _curves, _interp, _rotation, _scene
+from . import _ik  # ikface
 from ._curves import *  # noqa: F401,F403
 from ._interp import *  # noqa: F401,F403
 from ._marey import __version__
 from ._rotation import *  # noqa: F401,F403
 from ._scene import *  # noqa: F401,F403
+from ._ik import *  # noqa: F401,F403  (ikface)
 
-__all__ = ["__version__", *_rotation.__all__, *_interp.__all__, *_curves.__all__, *_scene.__all__]
+__all__ = ["__version__", *_rotation.__all__, *_interp.__all__, *_curves.__all__, *_scene.__all__, *_ik.__all__]

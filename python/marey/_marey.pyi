@@ -244,3 +244,49 @@ def save_file(
     positions: str = "animated",
     embed: bool = False,
 ) -> list[str]: ...
+
+# --- ik.rs (ikface) ---------------------------------------------------------------------------
+
+_IKF = npt.NDArray[np.float64]
+
+def ik_solve(
+    skeleton: SkeletonCore,
+    root: int,
+    tip: int,
+    limits: list[tuple[str, list[float], str]],
+    references: _IKF | None,
+    translations: _IKF,
+    rotations: _IKF,
+    scales: _IKF,
+    roots: _IKF,
+    positions: _IKF | None,
+    target_rotations: _IKF | None,
+    count: int,
+    solver: str,
+    offset: list[float],
+    position_weight: float,
+    rotation_weight: float,
+    max_iterations: int,
+    tolerance: float,
+    rotation_tolerance: float,
+    damping: float,
+    weight: float,
+    restarts: int,
+    pole: list[float],
+    mid_axis: list[float],
+    twist: float,
+    soften: float,
+    out_rotations: _IKF,
+    out_reached: npt.NDArray[np.bool_],
+    out_error: _IKF,
+    out_rotation_error: _IKF,
+    out_iterations: npt.NDArray[np.uint64],
+    threads: int,
+) -> None: ...
+def skeleton_from_parents(
+    names: list[str],
+    parents: npt.NDArray[np.int64],
+    translations: _IKF,
+    rotations: _IKF,
+    scales: _IKF,
+) -> SkeletonCore: ...

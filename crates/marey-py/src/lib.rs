@@ -10,6 +10,8 @@ use pyo3::prelude::*;
 mod convert;
 mod curves;
 mod interp;
+// ikface: inverse kinematics
+mod ik;
 mod rotation;
 mod scene;
 
@@ -21,5 +23,6 @@ fn _marey(m: &Bound<'_, PyModule>) -> PyResult<()> {
     interp::register(m)?;
     curves::register(m)?;
     scene::register(m)?;
+    ik::register(m)?; // ikface
     Ok(())
 }

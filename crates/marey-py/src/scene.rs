@@ -228,6 +228,18 @@ pub struct SkeletonCore {
     inner: Skeleton,
 }
 
+impl SkeletonCore {
+    /// Wraps an engine skeleton (for the other binding files).
+    pub(crate) fn new(inner: Skeleton) -> SkeletonCore {
+        SkeletonCore { inner }
+    }
+
+    /// The engine skeleton.
+    pub(crate) fn core(&self) -> &Skeleton {
+        &self.inner
+    }
+}
+
 /// Checks the shapes of a batch FK call and returns the number of frames.
 #[allow(clippy::too_many_arguments)]
 fn fk_frames(
@@ -395,6 +407,19 @@ impl SkeletonCore {
 #[pyclass(module = "marey._marey", frozen)]
 pub struct ClipCore {
     inner: Clip,
+}
+
+#[allow(dead_code)] // ikface: used by ik.rs's bake once the engine's bake lands
+impl ClipCore {
+    /// Wraps an engine clip (for the other binding files).
+    pub(crate) fn new(inner: Clip) -> ClipCore {
+        ClipCore { inner }
+    }
+
+    /// The engine clip.
+    pub(crate) fn core(&self) -> &Clip {
+        &self.inner
+    }
 }
 
 fn check_clip(clip: &Clip, skeleton: &Skeleton) -> PyResult<()> {
