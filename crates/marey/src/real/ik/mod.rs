@@ -55,7 +55,7 @@
 //! ```
 
 pub mod aim;
-// pub mod bake;
+pub mod bake;
 pub mod bench;
 pub mod ccd;
 pub mod chain;
@@ -63,18 +63,18 @@ pub mod fabrik;
 pub mod jacobian;
 pub mod limits;
 pub mod linalg;
-// pub mod multi;
+pub mod multi;
 pub mod options;
 pub mod solve;
 pub mod state;
 pub mod two_bone;
 
 pub use aim::{AimIk, AimResult};
-// pub use bake::{bake, BakeGoal, BakeOptions};
+pub use bake::{bake, BakeGoal, BakeOptions, Baked};
 pub use bench::{bench_axis, bench_chain, bench_targets, SplitMix64};
 pub use chain::Chain;
 pub use limits::{angle_between, JointLimit};
-// pub use multi::{solve_multi, Effector};
+pub use multi::{solve_multi, Effector};
 pub use options::{IkOptions, IkResult, Solver, Target};
 pub use solve::solve;
 pub use state::Workspace;
