@@ -9,6 +9,9 @@
 //! - `marey convert IN OUT [--fps F]`: between BVH, `.gltf` and `.glb`.
 //! - `marey fk FILE [--clip C] [--fps F] --out FILE.npy|.csv|.json`: world positions of every
 //!   joint on every frame.
+//! - `marey ik FILE --chain ROOT TIP --target X Y Z [--clip C --time T] [--solver S]
+//!   [--format json|table] [--bake OUT]`: a chain solved by inverse kinematics, printed as
+//!   `sample` prints a pose (plus `reached`, `error`, `iterations`), or baked over the clip.
 //!
 //! Nodes are listed by their index in the file (glTF node index; BVH joint order with End Sites
 //! as joints named `<parent>_end`). Wherever a command takes a joint it accepts a name or `#N`
@@ -23,6 +26,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 mod convert;
 mod demo;
 mod fk;
+mod ik; // ikface
 mod inspect;
 mod sample;
 
@@ -100,6 +104,41 @@ enum Command {
         /// Output file: .npy, .csv or .json (written atomically).
         #[arg(long, value_name = "FILE")]
         out: PathBuf,
+    },
+    /// Solve a chain by inverse kinematics so that its tip reaches a target (model space), and
+    /// print the pose as `sample` does, plus "reached", "error" and "iterations"; or bake the
+    /// solve over every frame of the clip.
+    Ik {
+        /// A .bvh, .gltf or .glb file.
+        file: PathBuf,
+        /// The chain's root and tip joints (names or #N); the tip must descend from the root.
+        #[arg(long, num_args = 2, value_names = ["ROOT", "TIP"], required = true)]
+        chain: Vec<String>,
+        /// The target position of the tip, in model space.
+        #[arg(long, num_args = 3, value_names = ["X", "Y", "Z"], required = true,
+              allow_negative_numbers = true)]
+        target: Vec<f64>,
+        /// The clip, by name or index (default: the first clip; the rest pose without clips).
+        #[arg(long, value_name = "NAME|INDEX")]
+        clip: Option<String>,
+        /// Clip time in seconds of the starting pose.
+        #[arg(
+            long,
+            value_name = "T",
+            allow_negative_numbers = true,
+            default_value_t = 0.0
+        )]
+        time: f64,
+        /// The solver.
+        #[arg(long, value_enum, default_value = "jacobian-dls")]
+        solver: ik::IkSolver,
+        /// Output format.
+        #[arg(long, value_enum, default_value = "table")]
+        format: Format,
+        /// Apply the solver on every frame of the clip and write the file (.bvh, .gltf, .glb)
+        /// with the clip replaced by the solved one.
+        #[arg(long, value_name = "OUT")]
+        bake: Option<PathBuf>,
     },
 }
 
@@ -223,6 +262,28 @@ fn run(command: Command) -> anyhow::Result<()> {
             fps,
             out: dest,
         } => fk::run(&file, clip.as_deref(), fps, &dest),
+        Command::Ik {
+            file,
+            chain,
+            target,
+            clip,
+            time,
+            solver,
+            format,
+            bake,
+        } => ik::run(
+            &ik::IkArgs {
+                file: &file,
+                chain: &chain,
+                target: &target,
+                clip: clip.as_deref(),
+                time,
+                solver,
+                format,
+                bake: bake.as_deref(),
+            },
+            &mut out,
+        ),
     }
 }
 
