@@ -11,7 +11,7 @@ the same generator: SplitMix64, `angle = -pi/2 + pi * u`, joints in order, targe
 that for the same seed the targets are those of `bench_targets(n, count, seed)` and of the
 criterion bench.
 
-    python gen_targets.py --out targets.json [--seed 4] [--count 1000] [--lengths 3 7 20]
+    python gen_targets.py --out targets.json [--seed 2024] [--count 1000] [--lengths 3 7 20]
 """
 
 from __future__ import annotations
@@ -76,7 +76,7 @@ def tip_position(angles: list[float]) -> list[float]:
 def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
     ap.add_argument("--out", default="targets.json")
-    ap.add_argument("--seed", type=int, default=4)
+    ap.add_argument("--seed", type=int, default=2024)  # benches/ik.rs: bench_targets(n, 1000, 2024)
     ap.add_argument("--count", type=int, default=1000)
     ap.add_argument("--lengths", type=int, nargs="+", default=[3, 7, 20])
     args = ap.parse_args()

@@ -10,18 +10,22 @@
 # --ikpy-ball    also the ball chains with ikpy (three revolutes per joint: minutes)
 # --iterations K three.js's `iteration` per solve (default 100; it stops early only when no link turns)
 # --threads T    marey's batch threads (default 1)
+# --marey-python P   use this Python, which already has marey installed (e.g. build/venv/bin/python
+#                after `maturin develop --release`), instead of building the wheel into .venv
 set -euo pipefail
 cd "$(dirname "$0")"
 COUNT=""
 IKPY_VARIANTS=(hinge)
 ITERATIONS=100
 THREADS=1
+MAREY_PY=""
 while [ $# -gt 0 ]; do
     case "$1" in
         --count) COUNT="--count $2"; shift 2 ;;
         --ikpy-ball) IKPY_VARIANTS=(hinge ball); shift ;;
         --iterations) ITERATIONS="$2"; shift 2 ;;
         --threads) THREADS="$2"; shift 2 ;;
+        --marey-python) MAREY_PY="$(cd "$(dirname "$2")" && pwd)/$(basename "$2")"; shift 2 ;;
         *) echo "run.sh: unknown option $1" >&2; exit 1 ;;
     esac
 done
@@ -31,16 +35,19 @@ echo "== peers: ikpy into .venv, three into node_modules (pinned)"
 .venv/bin/pip install -q --disable-pip-version-check -r requirements.txt
 npm ci --silent --no-audit --no-fund
 
-echo "== marey's wheel into .venv"
-rm -rf .wheels
-(cd ../.. && bench/ik/.venv/bin/maturin build --release --locked --quiet -i bench/ik/.venv/bin/python -o bench/ik/.wheels)
-.venv/bin/pip install -q --disable-pip-version-check --force-reinstall --no-deps .wheels/marey-*.whl
-rm -rf .wheels
+if [ -z "$MAREY_PY" ]; then
+    echo "== marey's wheel into .venv"
+    rm -rf .wheels
+    (cd ../.. && bench/ik/.venv/bin/maturin build --release --locked --quiet -i bench/ik/.venv/bin/python -o bench/ik/.wheels)
+    .venv/bin/pip install -q --disable-pip-version-check --force-reinstall --no-deps .wheels/marey-*.whl
+    rm -rf .wheels
+    MAREY_PY=.venv/bin/python
+fi
 
 echo "== targets (seeded), then each solver"
 .venv/bin/python gen_targets.py --out targets.json
 rm -rf results
-.venv/bin/python bench_marey.py targets.json results --threads "$THREADS"
+"$MAREY_PY" bench_marey.py targets.json results --threads "$THREADS"
 node bench_three.mjs targets.json results --iterations "$ITERATIONS"
 # shellcheck disable=SC2086
 .venv/bin/python bench_ikpy.py targets.json results --variants "${IKPY_VARIANTS[@]}" $COUNT

@@ -6,7 +6,7 @@ them: many frames or many characters at once, batched over the leading dimension
 with the GIL released. The chain runs from ``root`` down to ``tip`` (joint names, ``"#N"`` node
 indices or runtime indices); the effector is the tip joint's origin (plus ``offset`` in its
 frame). Solvers: ``"two-bone"`` (analytic, chains of 3 joints, as ozz-animation's
-``IKTwoBoneJob``), ``"ccd"``, ``"fabrik"``, ``"jacobian-transpose"``, ``"jacobian-pinv"``,
+``IKTwoBoneJob``), ``"aim"`` (look-at, one joint, as ozz's ``IKAimJob``), ``"ccd"``, ``"fabrik"``, ``"jacobian-transpose"``, ``"jacobian-pinv"``,
 ``"jacobian-dls"`` (the default) and ``"jacobian-sdls"``. Joint limits (:class:`Hinge`,
 :class:`SwingTwist`, :class:`EulerLimit`) are honoured by every solver: no returned rotation lies
 outside them. Targets are in the skeleton's model space (under ``root``, identity by default).
@@ -38,6 +38,8 @@ from ._scene import Clip, Pose, Skeleton, _real
 
 __all__ = [
     "solve_ik",
+    "bake_ik",
+    "BakeResult",
     "skeleton_from_parents",
     "IKResult",
     "Hinge",
@@ -48,6 +50,7 @@ __all__ = [
 
 IK_SOLVERS = (
     "two-bone",
+    "aim",
     "ccd",
     "fabrik",
     "jacobian-transpose",
@@ -139,6 +142,15 @@ def _number(x: Any, what: str, *, low: Optional[float] = None, high: Optional[fl
         rng = "" if low is None and high is None else f" in [{low}, {high}]" if high is not None else f" >= {low}"
         raise ValueError(f"Expected `{what}` to be a finite number{rng}, got {x!r}.")
     return v
+
+
+def _vec3(v: Any, what: str) -> list[float]:
+    return _vec(v, 3, what)
+
+
+def _opt(check: Any, x: Any, what: str) -> Any:
+    """None (the engine's default) or the checked value."""
+    return None if x is None else check(x, what)
 
 
 def _count(x: Any, what: str) -> int:
@@ -251,16 +263,18 @@ def solve_ik(
     offset: Any = (0.0, 0.0, 0.0),
     position_weight: float = 1.0,
     rotation_weight: float = 1.0,
-    max_iterations: int = 100,
-    tolerance: float = 1e-5,
-    rotation_tolerance: float = 1e-4,
-    damping: float = 0.05,
+    max_iterations: Optional[int] = None,
+    tolerance: Optional[float] = None,
+    rotation_tolerance: Optional[float] = None,
+    damping: Optional[float] = None,
     weight: float = 1.0,
-    restarts: int = 8,
-    pole: Any = (0.0, 1.0, 0.0),
-    mid_axis: Any = (0.0, 0.0, 1.0),
-    twist: float = 0.0,
-    soften: float = 1.0,
+    restarts: Optional[int] = None,
+    pole: Any = None,
+    mid_axis: Any = None,
+    twist: Optional[float] = None,
+    soften: Optional[float] = None,
+    forward: Any = None,
+    up: Any = None,
     threads: Optional[int] = None,
 ) -> IKResult:
     """Solves a chain for a target position and/or rotation (or for arrays of them).
@@ -295,15 +309,22 @@ def solve_ik(
         Weights of the two errors (a rotation error of 1 radian weighs as a position error of one
         chain length).
     max_iterations, tolerance, rotation_tolerance, damping, restarts :
-        Iterations per attempt; position tolerance as a fraction of the chain's length; rotation
-        tolerance (radians); initial damping of ``"jacobian-dls"`` (fraction of the chain's
-        length); restarts from pseudo-random poses within the limits when a target is missed.
+        Iterations per attempt (100); position tolerance as a fraction of the chain's length
+        (1e-4); rotation tolerance in radians (1e-4); initial damping of ``"jacobian-dls"`` as a
+        fraction of the chain's length (0.05); restarts from pseudo-random poses within the
+        limits when a target is missed (8). None takes the engine's default (in parentheses).
     weight : float
         IK/FK blend in ``[0, 1]``: 0 keeps the starting pose, 1 the solved one.
     pole, mid_axis, twist, soften :
-        ``"two-bone"`` only: the direction the mid joint points to (model space), the axis it
-        bends about (its own frame), a twist about the root-to-target axis (radians), and the
-        soften ratio in ``[0, 1]``.
+        ``"two-bone"`` only: the direction the mid joint points to (model space; +y), the axis
+        it bends about (its own frame; +z), a twist about the root-to-target axis (radians; 0),
+        and the soften ratio in ``[0, 1]`` (1: none). ``"aim"`` takes ``pole`` (+y) and
+        ``twist`` too.
+    forward, up :
+        ``"aim"`` only (a chain of one joint, as ozz-animation's ``IKAimJob``): the joint's axis
+        that should point at the target (+x) and its axis turned toward ``pole`` (+y; zero
+        disables), in the joint's frame; ``offset`` is where the aiming ray starts. Its
+        ``error`` is the angle (radians) between the ray and the direction to the target.
     threads : int, optional
         Threads for a batch (default: all cores).
 
@@ -328,11 +349,12 @@ def solve_ik(
         raise ValueError(f"Expected `solver` to be one of {', '.join(IK_SOLVERS)}, got {solver!r}.")
     if target is None and target_rotation is None:
         raise TypeError("Expected a `target` position and/or a `target_rotation`.")
-    if solver == "two-bone":
+    if solver in ("two-bone", "aim"):
         if target is None or target_rotation is not None:
-            raise ValueError("The two-bone solver takes a `target` position only.")
-        if len(joints) != 3:
-            raise ValueError(f"The two-bone solver needs a chain of 3 joints, got {len(joints)}: {joints}.")
+            raise ValueError(f"The {solver} solver takes a `target` position only.")
+        want = 3 if solver == "two-bone" else 1
+        if len(joints) != want:
+            raise ValueError(f"The {solver} solver needs a chain of {want} joint{'s' if want > 1 else ''}, got {len(joints)}: {joints}.")
     spec = _limits(skeleton, joints, limits)
     p = None if target is None else _rows(target, "target", 3)
     q = None if target_rotation is None else _rows(target_rotation, "target_rotation", 4)
@@ -385,11 +407,12 @@ def solve_ik(
     _marey.ik_solve(
         skeleton._core, r_idx, t_idx, spec, refs, pt, pr, ps, roots, full(p, 3), full(q, 4), count, solver,
         _vec(offset, 3, "offset"), _number(position_weight, "position_weight", low=0.0),
-        _number(rotation_weight, "rotation_weight", low=0.0), _count(max_iterations, "max_iterations"),
-        _number(tolerance, "tolerance"), _number(rotation_tolerance, "rotation_tolerance"),
-        _number(damping, "damping", low=0.0), _number(weight, "weight", low=0.0, high=1.0),
-        _count(restarts, "restarts"), _vec(pole, 3, "pole"), _vec(mid_axis, 3, "mid_axis"),
-        _number(twist, "twist"), _number(soften, "soften"), out_rot, reached, error, rot_err, iters,
+        _number(rotation_weight, "rotation_weight", low=0.0), _opt(_count, max_iterations, "max_iterations"),
+        _opt(_number, tolerance, "tolerance"), _opt(_number, rotation_tolerance, "rotation_tolerance"),
+        _opt(_number, damping, "damping"), _number(weight, "weight", low=0.0, high=1.0),
+        _opt(_count, restarts, "restarts"), _opt(_vec3, pole, "pole"), _opt(_vec3, mid_axis, "mid_axis"),
+        _opt(_number, twist, "twist"), _opt(_number, soften, "soften"), _opt(_vec3, forward, "forward"),
+        _opt(_vec3, up, "up"), out_rot, reached, error, rot_err, iters,
         0 if threads is None else _count(threads, "threads"),
     )
     rotations = out_rot.reshape(lead + (n, 4))
@@ -444,3 +467,127 @@ def skeleton_from_parents(
         nm, np.ascontiguousarray(par, dtype=np.int64), np.ascontiguousarray(t), np.ascontiguousarray(r), np.ascontiguousarray(s)
     )
     return Skeleton(core)
+
+
+class BakeResult(NamedTuple):
+    """What :func:`bake_ik` made.
+
+    Attributes
+    ----------
+    clip : Clip
+        The new clip (one linear key per frame on every animated or chain joint), for the same
+        skeleton: ``marey.save(path, (skeleton, [clip]))`` writes it.
+    times : ndarray, shape (F,)
+        The frame times, seconds.
+    active : ndarray of bool, shape (F,)
+        Whether the goal acted on the frame (a plant's range, with its fade).
+    reached : ndarray of bool, shape (F,)
+        Whether the solve reached its target (False where inactive).
+    error : ndarray, shape (F,)
+        The solve's position error (NaN where inactive).
+    iterations : ndarray of int64, shape (F,)
+    """
+
+    clip: Clip
+    times: np.ndarray
+    active: np.ndarray
+    reached: np.ndarray
+    error: np.ndarray
+    iterations: np.ndarray
+
+
+def bake_ik(
+    clip: Clip,
+    chain: Any,
+    *,
+    plant: Any = None,
+    position: Any = None,
+    follow: Any = None,
+    fps: float = 30.0,
+    weight: float = 1.0,
+    fade: float = 0.0,
+    root: Any = None,
+    solver: str = "jacobian-dls",
+    limits: Any = None,
+    references: Any = None,
+    max_iterations: Optional[int] = None,
+    tolerance: Optional[float] = None,
+    rotation_tolerance: Optional[float] = None,
+    damping: Optional[float] = None,
+    restarts: Optional[int] = None,
+    pole: Any = None,
+    mid_axis: Any = None,
+    twist: Optional[float] = None,
+    soften: Optional[float] = None,
+    name: Optional[str] = None,
+) -> BakeResult:
+    """Inverse kinematics on every frame of a clip, as a new clip.
+
+    Exactly one goal: ``plant=(start, end)`` keeps the chain's tip where the clip puts it at
+    ``start`` (or at ``position``, model space) from clip time ``start`` to ``end`` (foot
+    planting; ``fade`` seconds of blend on either side); ``follow=(times, targets)`` makes the
+    tip reach for a target keyed at ``times (K,)`` (``targets (K, 3)``, linear between keys,
+    held outside). The clip is sampled at ``fps`` frames per second from its first key to its
+    last; ``weight`` blends the solved pose with the clip's (IK/FK). ``solver``, ``limits``,
+    ``references`` and the options are those of :func:`solve_ik` (``"aim"`` is not baked).
+
+    Returns
+    -------
+    BakeResult
+
+    Raises
+    ------
+    ValueError, TypeError
+        As :func:`solve_ik`, naming the argument.
+    """
+    if not isinstance(clip, Clip):
+        raise TypeError(f"Expected `clip` to be a marey.Clip, got {type(clip).__name__}.")
+    skeleton = clip.skeleton
+    r_idx, t_idx, joints = _chain(skeleton, chain)
+    if not isinstance(solver, str) or solver not in IK_SOLVERS or solver == "aim":
+        names = ", ".join(s for s in IK_SOLVERS if s != "aim")
+        raise ValueError(f"Expected `solver` to be one of {names}, got {solver!r}.")
+    if solver == "two-bone" and len(joints) != 3:
+        raise ValueError(f"The two-bone solver needs a chain of 3 joints, got {len(joints)}: {joints}.")
+    if (plant is None) == (follow is None):
+        raise TypeError("Give exactly one goal: `plant=(start, end)` or `follow=(times, targets)`.")
+    plant_range = (0.0, 0.0)
+    plant_pos = None
+    ft = fp = None
+    if plant is not None:
+        if not isinstance(plant, (tuple, list)) or len(plant) != 2:
+            raise TypeError(f"Expected `plant` to be a (start, end) pair of times, got {plant!r}.")
+        plant_range = (_number(plant[0], "plant[0]"), _number(plant[1], "plant[1]"))
+        if plant_range[1] < plant_range[0]:
+            raise ValueError(f"Expected `plant` to end after it starts, got {plant!r}.")
+        plant_pos = None if position is None else _vec(position, 3, "position")
+        goal = "plant"
+    else:
+        if position is not None:
+            raise TypeError("`position` goes with `plant`, not with `follow`.")
+        if not isinstance(follow, (tuple, list)) or len(follow) != 2:
+            raise TypeError("Expected `follow` to be a (times, targets) pair.")
+        ft = np.ascontiguousarray(_real(follow[0], "follow times").reshape(-1))
+        fp = np.ascontiguousarray(_rows(follow[1], "follow targets", 3).reshape(-1, 3))
+        if fp.shape[0] != ft.shape[0]:
+            raise ValueError(f"Expected one follow target per time ({ft.shape[0]}), got {fp.shape[0]}.")
+        goal = "follow"
+    rt = np.eye(4) if root is None else _real(root, "root")
+    if rt.shape != (4, 4):
+        raise ValueError(f"Expected `root` to have shape (4, 4), got {rt.shape}.")
+    refs = None
+    if references is not None:
+        refs = _real(references, "references")
+        if refs.shape != (len(joints), 4):
+            raise ValueError(f"Expected `references` to have shape ({len(joints)}, 4), got {refs.shape}.")
+        refs = np.ascontiguousarray(refs)
+    core, times, active, reached, error, iters = _marey.ik_bake(
+        skeleton._core, clip._core, r_idx, t_idx, _limits(skeleton, joints, limits), refs, goal,
+        plant_range, plant_pos, ft, fp, _number(fps, "fps", low=0.0), _number(weight, "weight", low=0.0, high=1.0),
+        _number(fade, "fade", low=0.0), solver, _opt(_count, max_iterations, "max_iterations"),
+        _opt(_number, tolerance, "tolerance"), _opt(_number, rotation_tolerance, "rotation_tolerance"),
+        _opt(_number, damping, "damping"), _opt(_count, restarts, "restarts"), _opt(_vec3, pole, "pole"),
+        _opt(_vec3, mid_axis, "mid_axis"), _opt(_number, twist, "twist"), _opt(_number, soften, "soften"),
+        [float(x) for x in rt.reshape(-1)], clip.name if name is None else str(name),
+    )
+    return BakeResult(Clip(core, skeleton), times, active, reached, error, iters.astype(np.int64))

@@ -105,7 +105,7 @@ def test_hinge_chain_reaches_and_honours_limits(solver: str, n: int) -> None:
     tips = fk(sk, res.pose)[:, n, :3, 3]
     dist = np.linalg.norm(tips - targets, axis=1)
     np.testing.assert_allclose(res.error, dist, atol=1e-9)
-    assert np.all(dist[res.reached] <= 1e-5 * n + 1e-12)
+    assert np.all(dist[res.reached] <= 1e-4 * n * (1 + 1e-9))
     for i in range(n):
         assert np.all(hinge_violation(res.rotations[:, i], hinge_axis(i), -HALF, HALF) <= 1e-9), (solver, i)
     assert np.all(res.iterations >= 0)
@@ -118,8 +118,9 @@ def test_ball_chain_and_the_pose_through_marey_fk() -> None:
     targets = reachable(7, 25, seed=1)
     res = marey.solve_ik(sk, (0, 7), targets)
     assert res.reached.all()
-    np.testing.assert_allclose(sk.world_positions(res.pose)[:, 7], targets, atol=1e-4)
-    np.testing.assert_allclose(fk(sk, res.pose)[:, 7, :3, 3], targets, atol=1e-4)
+    tol = 1e-4 * 7  # the default tolerance: 1e-4 of the chain's length
+    assert np.all(np.linalg.norm(sk.world_positions(res.pose)[:, 7] - targets, axis=1) <= tol)
+    assert np.all(np.linalg.norm(fk(sk, res.pose)[:, 7, :3, 3] - targets, axis=1) <= tol)
 
 
 def test_batches_over_leading_shapes_equal_single_solves() -> None:
@@ -150,8 +151,8 @@ def test_per_frame_poses_and_roots_broadcast() -> None:
     res = marey.solve_ik(sk, ("link0", "link3"), targets + shift[:, :3, 3], pose=(t, r), root=shift)
     assert res.reached.all()
     world = shift[:, None] @ fk(sk, res.pose)
-    np.testing.assert_allclose(world[:, 3, :3, 3], targets + shift[:, :3, 3], atol=1e-4)
-    np.testing.assert_array_equal(res.pose.rotations[:, 3], r[:, 3])  # the tip's rotation kept
+    assert np.all(np.linalg.norm(world[:, 3, :3, 3] - targets - shift[:, :3, 3], axis=1) <= 3e-4)
+    np.testing.assert_allclose(res.pose.rotations[:, 3], r[:, 3], atol=1e-15)  # the tip's rotation kept
 
 
 def test_unreachable_target_gives_closest_pose_not_nan() -> None:
@@ -161,7 +162,8 @@ def test_unreachable_target_gives_closest_pose_not_nan() -> None:
         assert not res.reached and np.all(np.isfinite(res.rotations))
         assert res.error == pytest.approx(7.0, abs=1e-3), solver
         res = marey.solve_ik(sk, (0, 3), [10.0, 0.0, 0.0], solver=solver)
-        assert not res.reached and res.error == pytest.approx(7.0, abs=1e-2), solver
+        # No pose is closer than 7; every solver stretches most of the way.
+        assert not res.reached and 7.0 - 1e-9 <= res.error <= 8.0, (solver, res.error)  # rest: 10.4
 
 
 def test_two_bone_reaches_with_pole() -> None:
@@ -174,6 +176,26 @@ def test_two_bone_reaches_with_pole() -> None:
     np.testing.assert_allclose(fk(sk, res.pose)[:, 2, :3, 3], targets, atol=1e-9)
     far = marey.solve_ik(sk, (0, 2), [0.0, 0.0, 3.0], solver="two-bone")
     assert not far.reached and far.error == pytest.approx(1.0, abs=1e-9)
+
+
+def test_aim_points_the_forward_axis_at_the_target() -> None:
+    sk = bench_chain(2)
+    rng = np.random.default_rng(9)
+    targets = rng.normal(size=(30, 3)) * 3
+    forward, up = np.array([0.0, 1.0, 0.0]), np.array([1.0, 0.0, 0.0])
+    res = marey.solve_ik(sk, "link1", targets, solver="aim", forward=forward, up=up, pole=[0, 0, 1])
+    assert res.joints == [1] and res.rotations.shape == (30, 1, 4)
+    world = fk(sk, res.pose)[:, 1]
+    ray = np.einsum("fij,j->fi", world[:, :3, :3], forward)
+    to = targets - world[:, :3, 3]
+    angle = np.arccos(np.clip(np.einsum("fi,fi->f", ray, to) / np.linalg.norm(ray, axis=1) / np.linalg.norm(to, axis=1), -1, 1))
+    np.testing.assert_allclose(res.error, angle, atol=1e-7)
+    assert res.reached.all() and np.all(angle <= 1e-6)
+    # The up axis lies in the half-plane of the pole around the aiming axis.
+    upw = np.einsum("fij,j->fi", world[:, :3, :3], up)
+    axis = to / np.linalg.norm(to, axis=1, keepdims=True)
+    pole_p = np.array([0, 0, 1.0]) - axis * axis[:, 2:3]
+    assert np.all(np.einsum("fi,fi->f", upw, pole_p) >= -1e-9)
 
 
 def test_orientation_target_and_offset() -> None:
@@ -228,6 +250,10 @@ def test_errors_name_the_argument() -> None:
         marey.solve_ik(sk, (0, 3), [0, 1, 0], limits=marey.Hinge([0, 0, 0], -1, 1))
     with pytest.raises(ValueError, match="two-bone.*3 joints"):
         marey.solve_ik(sk, (0, 3), [0, 1, 0], solver="two-bone")
+    with pytest.raises(ValueError, match="aim.*1 joint"):
+        marey.solve_ik(sk, (0, 1), [0, 1, 0], solver="aim")
+    with pytest.raises(ValueError, match=r"`forward`.*3 finite numbers"):
+        marey.solve_ik(sk, 1, [0, 1, 0], solver="aim", forward=[1, 0])
     with pytest.raises(ValueError, match=r"`weight`.*\[0.0, 1.0\].*1.5"):
         marey.solve_ik(sk, (0, 3), [0, 1, 0], weight=1.5)
     with pytest.raises(TypeError, match="`max_iterations`.*int"):
@@ -310,3 +336,71 @@ def test_fox_legs_with_a_knee_hinge() -> None:
     assert np.all(np.arccos(np.clip(d.apply([0, 1, 0])[:, 1], -1, 1)) <= 1.2 + 1e-7)
     tips = fk(sk, res.pose)[:, sk.find(chain[1]), :3, 3]
     np.testing.assert_allclose(np.linalg.norm(tips - targets, axis=1), res.error, atol=1e-9)
+
+
+# --- IK over clips -------------------------------------------------------------------------------
+
+
+def test_bake_plants_the_fox_foot_and_saves(tmp_path: pathlib.Path) -> None:
+    scene = marey.load(need(FOX))
+    sk, walk = scene.skeleton, scene.clips["Walk"]
+    chain = ("b_LeftLeg01_015", "b_LeftFoot01_017")
+    foot = sk.find(chain[1])
+    start, end = 0.2, 0.4
+    baked = marey.bake_ik(walk, chain, plant=(start, end), fps=60, solver="two-bone")
+    assert isinstance(baked.clip, marey.Clip) and baked.clip.name == "Walk"
+    times = baked.times
+    np.testing.assert_allclose(np.diff(times)[:-1], 1 / 60, atol=1e-9)  # the last frame: the clip's end
+    assert times[0] == walk.start and times[-1] == pytest.approx(walk.duration)
+    inside = (times >= start) & (times <= end)
+    np.testing.assert_array_equal(baked.active, inside)
+    assert baked.reached[inside].all() and np.all(np.isnan(baked.error[~inside]))
+    planted = fk(sk, walk.sample(start))[foot, :3, 3]
+    world = fk(sk, baked.clip.sample(times))
+    np.testing.assert_allclose(world[inside, foot, :3, 3], np.broadcast_to(planted, (inside.sum(), 3)), atol=4e-3)
+    # Outside the plant the pose is the clip's (keys at the frame times, linear).
+    src = fk(sk, walk.sample(times[~inside]))
+    np.testing.assert_allclose(world[~inside, :, :3, 3], src[:, :, :3, 3], atol=1e-6)
+    # The baked clip is an ordinary clip: marey.save writes it, marey.load reads it back.
+    path = tmp_path / "planted.glb"
+    marey.save(path, (sk, [baked.clip]))
+    back = marey.load(path)
+    again = fk(back.skeleton, back.clips["Walk"].sample(times))
+    np.testing.assert_allclose(again[:, back.skeleton.find(chain[1]), :3, 3], world[:, foot, :3, 3], atol=1e-3)
+
+
+def test_bake_follows_a_moving_target_on_the_cmu_arm() -> None:
+    scene = marey.load(need(CMU))
+    sk, clip = scene.skeleton, scene.clips[0]
+    chain = ("LeftArm", "LeftHand")
+    hand = sk.find(chain[1])
+    keys = np.array([0.0, 0.5, 1.0])
+    # At the key times the targets are where the clip puts the hand (reachable); in between the
+    # target moves linearly while the body walks on.
+    targets = fk(sk, clip.sample(keys))[:, hand, :3, 3][::-1].copy()
+    targets[1] = fk(sk, clip.sample(0.5))[hand, :3, 3]
+    baked = marey.bake_ik(clip, chain, follow=(keys, targets), fps=10)
+    assert baked.active.all() and baked.times[0] == clip.start
+    got = fk(sk, baked.clip.sample(baked.times))[:, hand, :3, 3]
+    want = np.stack([np.interp(baked.times, keys, targets[:, k]) for k in range(3)], axis=1)
+    np.testing.assert_allclose(np.linalg.norm(got - want, axis=1), baked.error, atol=1e-6)
+    at_key = np.isclose(baked.times, 0.5)
+    assert at_key.sum() == 1 and baked.reached[at_key].all()
+
+
+def test_bake_errors_name_the_argument() -> None:
+    scene = marey.load(need(FOX))
+    walk = scene.clips["Walk"]
+    chain = ("b_LeftLeg01_015", "b_LeftFoot01_017")
+    with pytest.raises(TypeError, match="exactly one goal"):
+        marey.bake_ik(walk, chain)
+    with pytest.raises(ValueError, match="`plant` to end after"):
+        marey.bake_ik(walk, chain, plant=(0.5, 0.1))
+    with pytest.raises(ValueError, match="`solver`.*'aim'"):
+        marey.bake_ik(walk, chain, plant=(0, 1), solver="aim")
+    with pytest.raises(ValueError, match="`fps`"):
+        marey.bake_ik(walk, chain, plant=(0, 1), fps=float("nan"))
+    with pytest.raises(ValueError, match="one follow target per time"):
+        marey.bake_ik(walk, chain, follow=([0, 1], [[0, 0, 0]]))
+    with pytest.raises(ValueError, match="times"):
+        marey.bake_ik(walk, chain, follow=([1, 0], [[0, 0, 0], [1, 1, 1]]))

@@ -1,5 +1,6 @@
 //! Bindings: inverse kinematics (`marey::f64::ik`), behind `marey.solve_ik`, `marey.bake_ik` and
-//! `marey.skeleton_from_parents` (`python/marey/_ik.py`).
+//! `marey.skeleton_from_parents` (`python/marey/_ik.py`). `ik_bake` returns the baked clip as a
+//! `ClipCore`, which `marey.save` writes.
 //!
 //! Converts only. A batch crosses as flat, C-contiguous float64 rows: F targets (positions
 //! `(F, 3)` and/or rotations `(F, 4)` `(x, y, z, w)`), local poses of P = 1 or F frames (rows
@@ -12,16 +13,19 @@
 //! `("free", [], "")`, `("hinge", [ax, ay, az, min, max], "")`, `("swing-twist", [ax, ay, az,
 //! swing, twist_min, twist_max], "")`, `("euler", [min0, min1, min2, max0, max1, max2], SEQ)`.
 
-use marey::f64::anim::{RawJoint, RawSkeleton, Skeleton, Transform};
+use marey::f64::anim::{local_to_model, Clip, RawJoint, RawSkeleton, Skeleton, Transform};
 use marey::f64::euler::EulerSequence;
-use marey::f64::ik::{self, Chain, IkOptions, JointLimit, Solver, Target, TwoBoneIk, Workspace};
+use marey::f64::ik::{
+    self, AimIk, BakeGoal, BakeOptions, Chain, IkOptions, JointLimit, Solver, Target, TwoBoneIk,
+    Workspace,
+};
 use marey::f64::{Mat4, Quat, Vec3};
-use numpy::{PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray1, PyReadwriteArray2};
+use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray1, PyReadwriteArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::convert::{rows, rows_mut, to_py_err, IntoPy};
-use crate::scene::SkeletonCore;
+use crate::scene::{ClipCore, SkeletonCore};
 
 /// Local pose rows: translations, rotations, scales.
 type PoseRows<'a> = (&'a [[f64; 3]], &'a [[f64; 4]], &'a [[f64; 3]]);
@@ -115,6 +119,7 @@ fn mat_from_rows(m: &[f64; 16]) -> Mat4 {
 enum Method {
     Iterative(Solver),
     TwoBone,
+    Aim,
 }
 
 /// Everything one solve of the batch reads, shared by the threads.
@@ -124,6 +129,7 @@ struct Batch<'a> {
     method: Method,
     options: IkOptions,
     two_bone: TwoBoneIk,
+    aim: AimIk,
     offset: Vec3,
     weights: (f64, f64),
     positions: Option<&'a [[f64; 3]]>,
@@ -143,7 +149,7 @@ impl Batch<'_> {
         &self,
         f: usize,
         ws: &mut Workspace,
-        pose: &mut Vec<Transform>,
+        (pose, models): (&mut Vec<Transform>, &mut Vec<Mat4>),
         out: &mut [Quat],
     ) -> marey::Result<Outcome> {
         let j = self.sk.num_joints();
@@ -180,6 +186,22 @@ impl Batch<'_> {
                 let r = job.solve(self.sk, self.chain, pose, root, ws, out)?;
                 Ok((r.reached, r.error, 0.0, 1))
             }
+            Method::Aim => {
+                let p = self
+                    .positions
+                    .map_or(Vec3::ZERO, |p| Vec3::from_array(p[f]));
+                let job = AimIk {
+                    target: p,
+                    ..self.aim
+                };
+                let r = job.solve(self.sk, self.chain, pose, root, ws, out)?;
+                Ok((
+                    r.reached,
+                    aim_error(self.sk, pose, root, self.chain.root(), out[0], &job, models)?,
+                    0.0,
+                    1,
+                ))
+            }
             Method::Iterative(solver) => {
                 let target = Target {
                     position: self.positions.map(|p| Vec3::from_array(p[f])),
@@ -197,6 +219,38 @@ impl Batch<'_> {
             }
         }
     }
+}
+
+/// The angle (radians) between the aim ray of joint `j` with its new local rotation `r` (from
+/// `job.offset` along `job.forward`, in model space) and the direction from the ray's start to
+/// the target: what the Python face and the CLI report as an aim solve's `error`.
+fn aim_error(
+    sk: &Skeleton,
+    pose: &[Transform],
+    root: Mat4,
+    j: usize,
+    r: Quat,
+    job: &AimIk,
+    models: &mut Vec<Mat4>,
+) -> marey::Result<f64> {
+    models.resize(sk.num_joints(), Mat4::IDENTITY);
+    local_to_model(sk, pose, root, models)?;
+    let parent = sk.parent(j).map_or(root, |p| models[p]);
+    let local = Transform {
+        rotation: r,
+        ..pose[j]
+    };
+    let world = parent * local.to_mat4();
+    let from = world.transform_point3(job.offset);
+    let ray = world.transform_vector3(job.forward);
+    let to = job.target - from;
+    Ok(
+        if ray.length_squared() == 0.0 || to.length_squared() == 0.0 {
+            0.0
+        } else {
+            ray.angle_between(to)
+        },
+    )
 }
 
 /// Runs `work` on a pool of `threads` threads (0: rayon's global pool).
@@ -226,7 +280,7 @@ fn rows_of(what: &str, found: usize, expected: &str, ok: bool) -> PyResult<()> {
 #[pyo3(signature = (skeleton, root, tip, limits, references, translations, rotations, scales,
     roots, positions, target_rotations, count, solver, offset, position_weight, rotation_weight,
     max_iterations, tolerance, rotation_tolerance, damping, weight, restarts, pole, mid_axis,
-    twist, soften, out_rotations, out_reached, out_error, out_rotation_error, out_iterations,
+    twist, soften, forward, up, out_rotations, out_reached, out_error, out_rotation_error, out_iterations,
     threads))]
 #[allow(clippy::too_many_arguments)]
 fn ik_solve(
@@ -247,16 +301,18 @@ fn ik_solve(
     offset: [f64; 3],
     position_weight: f64,
     rotation_weight: f64,
-    max_iterations: usize,
-    tolerance: f64,
-    rotation_tolerance: f64,
-    damping: f64,
+    max_iterations: Option<usize>,
+    tolerance: Option<f64>,
+    rotation_tolerance: Option<f64>,
+    damping: Option<f64>,
     weight: f64,
-    restarts: usize,
-    pole: [f64; 3],
-    mid_axis: [f64; 3],
-    twist: f64,
-    soften: f64,
+    restarts: Option<usize>,
+    pole: Option<[f64; 3]>,
+    mid_axis: Option<[f64; 3]>,
+    twist: Option<f64>,
+    soften: Option<f64>,
+    forward: Option<[f64; 3]>,
+    up: Option<[f64; 3]>,
     mut out_rotations: PyReadwriteArray2<'_, f64>,
     mut out_reached: PyReadwriteArray1<'_, bool>,
     mut out_error: PyReadwriteArray1<'_, f64>,
@@ -272,6 +328,7 @@ fn ik_solve(
     let chain = chain_of(sk, root, tip, &limits, refs)?;
     let method = match solver {
         "two-bone" => Method::TwoBone,
+        "aim" => Method::Aim,
         other => Method::Iterative(Solver::parse(other).py()?),
     };
     let j = sk.num_joints();
@@ -334,25 +391,35 @@ fn ik_solve(
     ] {
         rows_of(what, len, &count.to_string(), len == count)?;
     }
+    let (od, td, ad) = (IkOptions::default(), TwoBoneIk::default(), AimIk::default());
     let batch = Batch {
         sk,
         chain: &chain,
         method,
         options: IkOptions {
             solver: Solver::default(),
-            max_iterations,
-            tolerance,
-            rotation_tolerance,
-            damping,
+            max_iterations: max_iterations.unwrap_or(od.max_iterations),
+            tolerance: tolerance.unwrap_or(od.tolerance),
+            rotation_tolerance: rotation_tolerance.unwrap_or(od.rotation_tolerance),
+            damping: damping.unwrap_or(od.damping),
             weight,
-            restarts,
+            restarts: restarts.unwrap_or(od.restarts),
         },
         two_bone: TwoBoneIk {
             target: Vec3::ZERO,
-            pole: Vec3::from_array(pole),
-            mid_axis: Vec3::from_array(mid_axis),
-            twist,
-            soften,
+            pole: pole.map_or(td.pole, Vec3::from_array),
+            mid_axis: mid_axis.map_or(td.mid_axis, Vec3::from_array),
+            twist: twist.unwrap_or(td.twist),
+            soften: soften.unwrap_or(td.soften),
+            weight,
+        },
+        aim: AimIk {
+            target: Vec3::ZERO,
+            forward: forward.map_or(ad.forward, Vec3::from_array),
+            up: up.map_or(ad.up, Vec3::from_array),
+            pole: pole.map_or(ad.pole, Vec3::from_array),
+            twist: twist.unwrap_or(ad.twist),
+            offset: Vec3::from_array(offset),
             weight,
         },
         offset: Vec3::from_array(offset),
@@ -379,9 +446,12 @@ fn ik_solve(
             .zip(o_iter.par_iter_mut())
             .enumerate()
             .try_for_each_init(
-                || (Workspace::default(), Vec::new(), vec![Quat::IDENTITY; n]),
-                |(ws, pose, out), (f, ((((rot, reached), error), rot_err), iters))| {
-                    let (a, b, c, d) = batch.one(f, ws, pose, out).map_err(|e| (f, e))?;
+                || {
+                    let scratch = (Vec::new(), Vec::new());
+                    (Workspace::default(), scratch, vec![Quat::IDENTITY; n])
+                },
+                |(ws, (pose, models), out), (f, ((((rot, reached), error), rot_err), iters))| {
+                    let (a, b, c, d) = batch.one(f, ws, (pose, models), out).map_err(|e| (f, e))?;
                     for (o, q) in rot.iter_mut().zip(out.iter()) {
                         *o = q.to_array();
                     }
@@ -398,6 +468,151 @@ fn ik_solve(
                 to_py_err(e)
             }
         })
+}
+
+/// What `ik_bake` returns: the new clip, the frame times, and per frame whether the goal was
+/// active, reached, the error and the iterations (inactive frames: false, NaN, 0).
+type BakedParts<'py> = (
+    ClipCore,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<bool>>,
+    Bound<'py, PyArray1<f64>>,
+    Bound<'py, PyArray1<u64>>,
+);
+
+/// IK over a clip (`ik::bake`): `goal` is `"plant"` (`plant` = start, end; `plant_position` or
+/// None for where the clip puts the tip at start) or `"follow"` (`follow_times` (K,),
+/// `follow_targets` (K, 3)); `two_bone` picks the analytic solver, else `solver`. GIL released.
+#[pyfunction]
+#[pyo3(signature = (skeleton, clip, root, tip, limits, references, goal, plant, plant_position,
+    follow_times, follow_targets, frame_rate, weight, fade, solver, max_iterations, tolerance,
+    rotation_tolerance, damping, restarts, pole, mid_axis, twist, soften, root_matrix, name))]
+#[allow(clippy::too_many_arguments)]
+fn ik_bake<'py>(
+    py: Python<'py>,
+    skeleton: &SkeletonCore,
+    clip: &ClipCore,
+    root: usize,
+    tip: usize,
+    limits: Vec<LimitSpec>,
+    references: Option<PyReadonlyArray2<'_, f64>>,
+    goal: &str,
+    plant: (f64, f64),
+    plant_position: Option<[f64; 3]>,
+    follow_times: Option<PyReadonlyArray1<'_, f64>>,
+    follow_targets: Option<PyReadonlyArray2<'_, f64>>,
+    frame_rate: f64,
+    weight: f64,
+    fade: f64,
+    solver: &str,
+    max_iterations: Option<usize>,
+    tolerance: Option<f64>,
+    rotation_tolerance: Option<f64>,
+    damping: Option<f64>,
+    restarts: Option<usize>,
+    pole: Option<[f64; 3]>,
+    mid_axis: Option<[f64; 3]>,
+    twist: Option<f64>,
+    soften: Option<f64>,
+    root_matrix: [f64; 16],
+    name: String,
+) -> PyResult<BakedParts<'py>> {
+    let sk = skeleton.core();
+    let refs = match references.as_ref() {
+        Some(r) => Some(rows::<4>(r, "references")?),
+        None => None,
+    };
+    let chain = chain_of(sk, root, tip, &limits, refs)?;
+    let goal = match goal {
+        "plant" => BakeGoal::Plant {
+            start: plant.0,
+            end: plant.1,
+            position: plant_position.map(Vec3::from_array),
+        },
+        "follow" => {
+            let (Some(t), Some(p)) = (follow_times.as_ref(), follow_targets.as_ref()) else {
+                return Err(PyValueError::new_err(
+                    "a follow goal needs times and targets",
+                ));
+            };
+            BakeGoal::Follow {
+                times: t.as_slice()?.to_vec(),
+                targets: rows::<3>(p, "targets")?
+                    .iter()
+                    .map(|v| Vec3::from_array(*v))
+                    .collect(),
+            }
+        }
+        other => {
+            return Err(PyValueError::new_err(format!(
+                "`goal` must be 'plant' or 'follow', got {other:?}"
+            )))
+        }
+    };
+    let (od, td) = (IkOptions::default(), TwoBoneIk::default());
+    let two_bone = (solver == "two-bone").then(|| TwoBoneIk {
+        pole: pole.map_or(td.pole, Vec3::from_array),
+        mid_axis: mid_axis.map_or(td.mid_axis, Vec3::from_array),
+        twist: twist.unwrap_or(td.twist),
+        soften: soften.unwrap_or(td.soften),
+        ..td
+    });
+    let iterative = if two_bone.is_some() {
+        Solver::default()
+    } else {
+        Solver::parse(solver).py()?
+    };
+    let options = BakeOptions {
+        frame_rate,
+        weight,
+        fade,
+        two_bone,
+        options: IkOptions {
+            solver: iterative,
+            max_iterations: max_iterations.unwrap_or(od.max_iterations),
+            tolerance: tolerance.unwrap_or(od.tolerance),
+            rotation_tolerance: rotation_tolerance.unwrap_or(od.rotation_tolerance),
+            damping: damping.unwrap_or(od.damping),
+            weight: 1.0,
+            restarts: restarts.unwrap_or(od.restarts),
+        },
+        root: mat_from_rows(&root_matrix),
+    };
+    let source = clip.core();
+    let baked = py
+        .detach(|| ik::bake(sk, source, &chain, &goal, &options))
+        .py()?;
+    let mut raw = baked.clip;
+    raw.name = name;
+    let (inner, _) = Clip::from_raw(&raw, sk).py()?;
+    let results = &baked.results;
+    Ok((
+        ClipCore::new(inner),
+        PyArray1::from_vec(py, baked.times),
+        PyArray1::from_vec(py, results.iter().map(Option::is_some).collect()),
+        PyArray1::from_vec(
+            py,
+            results
+                .iter()
+                .map(|r| r.is_some_and(|r| r.reached))
+                .collect(),
+        ),
+        PyArray1::from_vec(
+            py,
+            results
+                .iter()
+                .map(|r| r.map_or(f64::NAN, |r| r.error))
+                .collect(),
+        ),
+        PyArray1::from_vec(
+            py,
+            results
+                .iter()
+                .map(|r| r.map_or(0, |r| r.iterations as u64))
+                .collect(),
+        ),
+    ))
 }
 
 /// A skeleton from parents (raw order, -1 for roots), names and rest TRS rows.
@@ -454,6 +669,7 @@ fn skeleton_from_parents(
 /// Adds the functions of this file to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(ik_solve, m)?)?;
+    m.add_function(wrap_pyfunction!(ik_bake, m)?)?;
     m.add_function(wrap_pyfunction!(skeleton_from_parents, m)?)?;
     Ok(())
 }

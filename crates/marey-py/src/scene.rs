@@ -409,7 +409,6 @@ pub struct ClipCore {
     inner: Clip,
 }
 
-#[allow(dead_code)] // ikface: used by ik.rs's bake once the engine's bake lands
 impl ClipCore {
     /// Wraps an engine clip (for the other binding files).
     pub(crate) fn new(inner: Clip) -> ClipCore {
