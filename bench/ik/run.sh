@@ -13,7 +13,6 @@
 # --marey-python P   use this Python, which already has marey installed (e.g. build/venv/bin/python
 #                after `maturin develop --release`), instead of building the wheel into .venv
 set -euo pipefail
-cd "$(dirname "$0")"
 COUNT=""
 IKPY_VARIANTS=(hinge)
 ITERATIONS=100
@@ -29,6 +28,7 @@ while [ $# -gt 0 ]; do
         *) echo "run.sh: unknown option $1" >&2; exit 1 ;;
     esac
 done
+cd "$(dirname "$0")"
 
 echo "== peers: ikpy into .venv, three into node_modules (pinned)"
 [ -x .venv/bin/python ] || python3 -m venv .venv
