@@ -63,10 +63,13 @@ def main() -> None:
     ap.add_argument("out")
     ap.add_argument("--variants", nargs="+", default=["hinge"])
     ap.add_argument("--count", type=int, default=None, help="solve only the first N targets")
+    ap.add_argument("--clock", choices=["cpu", "wall"], default="cpu",
+                    help="cpu: the process's CPU time (robust on a loaded machine), wall: elapsed time")
     args = ap.parse_args()
     with open(args.targets) as f:
         doc = json.load(f)
     os.makedirs(args.out, exist_ok=True)
+    clock = time.process_time if args.clock == "cpu" else time.perf_counter
     for variant in args.variants:
         for chain in doc["chains"]:
             targets = chain["targets"][: args.count]
@@ -76,14 +79,13 @@ def main() -> None:
             with warnings.catch_warnings():
                 warnings.simplefilter("ignore")
                 for t in targets:
-                    t0 = time.perf_counter()
+                    t0 = clock()
                     angles = ik.inverse_kinematics(t, initial_position=start)
-                    elapsed += time.perf_counter() - t0
+                    elapsed += clock() - t0
                     answers.append(rotations(chain, variant, angles))
             n = chain["joints"]
-            # check.py wants an answer per target: pad a truncated run by repeating nothing
             doc_out = {"solver": "ikpy", "variant": variant, "joints": n, "seconds_per_solve": elapsed / len(targets),
-                       "rotations": answers}
+                       "clock": args.clock, "rotations": answers}
             with open(os.path.join(args.out, f"ikpy_{variant}_{n}.json"), "w") as f:
                 json.dump(doc_out, f)
             print(f"ikpy {variant} {n}: {1e3 * elapsed / len(targets):.2f} ms per solve over {len(targets)} targets", flush=True)

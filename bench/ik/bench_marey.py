@@ -3,7 +3,8 @@ of a chain in one `marey.solve_ik` call (one thread by default), from the rest p
 
 The hinge chain is marey's benchmark chain (`ik::bench_chain`): hinge limits on link0 ..
 link{N-1}, the tip free; the ball chain frees every joint. The time per solve is the call's
-wall time over the number of targets (best of `--repeat` calls), so it includes the Python
+time (the process's CPU time by default, `--clock wall` for elapsed time) over the number of
+targets (best of `--repeat` calls), so it includes the Python
 call's fixed cost spread over the batch. Writes one results file per solver and chain for
 check.py. (The analytic two-bone solver takes chains of two bones only; its time is in the
 criterion bench, crates/marey/benches/ik.rs.)
@@ -45,12 +46,15 @@ def main() -> None:
     ap.add_argument("out")
     ap.add_argument("--threads", type=int, default=1)
     ap.add_argument("--repeat", type=int, default=3)
+    ap.add_argument("--clock", choices=["cpu", "wall"], default="cpu",
+                    help="cpu: the process's CPU time (all threads; robust on a loaded machine), wall: elapsed")
     ap.add_argument("--solvers", nargs="+", default=SOLVERS)
     ap.add_argument("--variants", nargs="+", default=["hinge", "ball"])
     args = ap.parse_args()
     with open(args.targets) as f:
         doc = json.load(f)
     os.makedirs(args.out, exist_ok=True)
+    clock = time.process_time if args.clock == "cpu" else time.perf_counter
     for variant in args.variants:
         for chain in doc["chains"]:
             n = chain["joints"]
@@ -60,14 +64,15 @@ def main() -> None:
             for solver in args.solvers:
                 best = math.inf
                 for _ in range(args.repeat):
-                    t0 = time.perf_counter()
+                    t0 = clock()
                     res = marey.solve_ik(sk, (0, n), targets, solver=solver, limits=lim, threads=args.threads)
-                    best = min(best, time.perf_counter() - t0)
+                    best = min(best, clock() - t0)
                 out = {
                     "solver": f"marey {solver}",
                     "variant": variant,
                     "joints": n,
                     "seconds_per_solve": best / len(targets),
+                    "clock": args.clock,
                     "rotations": res.rotations[:, :n].tolist(),
                     "reported_reached": float(np.mean(res.reached)),
                     "mean_iterations": float(np.mean(res.iterations)),

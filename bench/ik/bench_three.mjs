@@ -4,7 +4,7 @@
 // axis) and `rotationMin`/`rotationMax` on that axis's Euler angle, [-pi/2, pi/2]; ball links get
 // none. Writes one results file per chain for check.py.
 //
-//     node bench_three.mjs targets.json results/ [--iterations 100] [--variants ball hinge]
+//     node bench_three.mjs targets.json results/ [--iterations 100] [--variants ball hinge] [--clock cpu|wall]
 
 import { readFileSync, writeFileSync, mkdirSync } from 'node:fs';
 import { join } from 'node:path';
@@ -27,6 +27,11 @@ if (!targetsPath || !outDir) {
 }
 const iterations = Number(option('--iterations', ['100'])[0]);
 const variants = option('--variants', ['ball', 'hinge']);
+// cpu: the process's CPU time (user + system, robust on a loaded machine); wall: elapsed time.
+const clock = option('--clock', ['cpu'])[0];
+const now = clock === 'cpu'
+	? () => { const u = process.cpuUsage(); return (u.user + u.system) / 1e3; }
+	: () => performance.now();
 const doc = JSON.parse(readFileSync(targetsPath, 'utf8'));
 mkdirSync(outDir, { recursive: true });
 
@@ -81,13 +86,13 @@ for (const variant of variants) {
 			for (let i = 0; i < n; i++) bones[i].quaternion.set(0, 0, 0, 1);
 			target.position.fromArray(t);
 			mesh.updateMatrixWorld(true);
-			const t0 = performance.now();
+			const t0 = now();
 			solver.updateOne(ik);
-			elapsed += performance.now() - t0;
+			elapsed += now() - t0;
 			rotations.push(bones.slice(0, n).map((b) => b.quaternion.toArray()));
 		}
 		const secondsPerSolve = elapsed / 1e3 / chain.targets.length;
-		const out = { solver: `three.js CCD (${iterations} it)`, variant, joints: n, seconds_per_solve: secondsPerSolve, rotations };
+		const out = { solver: `three.js CCD (${iterations} it)`, variant, joints: n, seconds_per_solve: secondsPerSolve, clock, rotations };
 		writeFileSync(join(outDir, `three_${variant}_${n}.json`), JSON.stringify(out));
 		console.log(`three.js CCD ${variant} ${n}: ${(secondsPerSolve * 1e6).toFixed(2)} us per solve over ${chain.targets.length} targets`);
 	}

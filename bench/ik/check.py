@@ -130,7 +130,9 @@ def main() -> None:
         widths = [max(len(x) for x in col) for col in zip(head, *table)]
         for row in [head] + table:
             print("  ".join(x.rjust(w) if i >= 3 else x.ljust(w) for i, (x, w) in enumerate(zip(row, widths))))
-    print(f"\nsuccess: tip within {doc['tolerance']} x chain length of the target (FK recomputed here)"
+    clocks = sorted({r.get("clock", "wall") for r, _ in rows})
+    print(f"\ntime: {' and '.join(clocks)} clock (cpu: the process's CPU time)")
+    print(f"success: tip within {doc['tolerance']} x chain length of the target (FK recomputed here)"
           + " and, on hinges, rotation about the hinge axis within its limits (slack 1e-6 rad)")
 
 
