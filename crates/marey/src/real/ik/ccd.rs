@@ -75,9 +75,9 @@ pub(crate) fn turn_joint(ws: &mut Workspace, k: usize, goal: &Goal) -> Quat {
                 (None, Some(b)) => b,
                 (None, None) => return Quat::IDENTITY,
             };
-            let current = twist_angle(reference.conjugate() * r, axis);
+            let current = ws.angle[k];
             let new = clamp_circular(current + sign * step, min, max);
-            ws.local[k].rotation = reference * Quat::from_axis_angle(axis, new);
+            ws.set_hinge(k, new);
             Quat::from_axis_angle(w, sign * wrap_angle(new - current))
         }
         _ => {
@@ -156,10 +156,13 @@ pub(crate) fn run(ws: &mut Workspace, options: &IkOptions) -> usize {
         if ws.converged(options.tolerance, options.rotation_tolerance) || stall.check(ws.cost()) {
             return it;
         }
+        ws.mark();
         for e in 0..ws.effectors.len() {
             sweep(ws, e);
             ws.fk();
         }
+        let cost = ws.cost();
+        ws.extrapolate(cost);
     }
     options.max_iterations
 }
