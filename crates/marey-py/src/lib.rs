@@ -10,6 +10,8 @@ use pyo3::prelude::*;
 mod convert;
 mod curves;
 mod interp;
+// ikface: inverse kinematics
+mod ik;
 mod rotation;
 mod scene;
 mod skin;
@@ -23,5 +25,6 @@ fn _marey(m: &Bound<'_, PyModule>) -> PyResult<()> {
     curves::register(m)?;
     scene::register(m)?;
     skin::register(m)?;
+    ik::register(m)?; // ikface
     Ok(())
 }
