@@ -11,6 +11,7 @@
 //! asks for `t0 >= 0`; nothing here needs it).
 
 use super::super::prelude::*;
+use super::plan::{constant, Plan};
 use super::slerp::slerp_constants;
 use super::wide;
 use super::{Interpolation, RawClip, RawTrack, Skeleton, Warning, UNIT_TOLERANCE};
@@ -24,6 +25,8 @@ pub struct Track<T> {
     /// LINEAR rotations only: per segment `[a, cot a, s / sin a]`, `a` the angle of glTF's slerp,
     /// `s` the sign of the dot; empty otherwise.
     pub(super) slerp: Vec<[Real; 3]>,
+    /// Whether every sample is the first key's value (see [`plan`](super::plan)).
+    pub(super) constant: bool,
 }
 
 impl<T: Copy> Track<T> {
@@ -98,6 +101,8 @@ pub struct Clip {
     pub(super) rotations: Vec<Option<Track<Quat>>>,
     pub(super) scales: Vec<Option<Track<Vec3>>>,
     pub(super) weights: Vec<MorphTrack>,
+    /// The sampling layout, derived from the tracks.
+    pub(super) plan: Plan,
 }
 
 fn check_times(
@@ -171,12 +176,15 @@ fn build_vec3(
         for (k, v) in tr.values.iter().enumerate() {
             check_finite(what, &v.to_array()).map_err(|e| with_index(e, k))?;
         }
-        out[j] = Some(Track {
+        let mut track = Track {
             interpolation: tr.interpolation,
             times: tr.times.clone(),
             values: tr.values.clone(),
             slerp: Vec::new(),
-        });
+            constant: false,
+        };
+        track.constant = constant(&track, Vec3::ZERO).is_some();
+        out[j] = Some(track);
     }
     Ok(out)
 }
@@ -241,12 +249,15 @@ fn build_rotations(
         } else {
             Vec::new()
         };
-        out[j] = Some(Track {
+        let mut track = Track {
             interpolation: tr.interpolation,
             times: tr.times.clone(),
             values,
             slerp,
-        });
+            constant: false,
+        };
+        track.constant = constant(&track, Quat::from_xyzw(0.0, 0.0, 0.0, 0.0)).is_some();
+        out[j] = Some(track);
     }
     Ok(out)
 }
@@ -299,7 +310,9 @@ impl Clip {
             start = start.min(times[0]);
             duration = Real::max(duration, times[times.len() - 1]);
         }
+        let plan = Plan::new(&translations, &rotations, &scales);
         let clip = Clip {
+            plan,
             name: raw.name.clone(),
             duration,
             start: if start.is_finite() { start } else { 0.0 },

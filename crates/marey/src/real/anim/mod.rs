@@ -69,6 +69,7 @@ use super::prelude::*;
 pub mod blend;
 pub mod clip;
 pub mod fk;
+mod plan;
 pub mod playback;
 pub mod raw_clip;
 pub mod sample;

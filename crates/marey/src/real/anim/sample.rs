@@ -15,10 +15,13 @@
 //!   with `Δ = t_{k+1} - t_k`, `b_k` the out-tangent of key `k` and `a_{k+1}` the in-tangent of
 //!   key `k + 1`; rotations are normalised afterwards (no sign alignment, as in the spec).
 //!
-//! [`Clip::sample`] finds keys by binary search (random access). [`Clip::sample_forward`] keeps
-//! the last key of every track in a [`SamplingCursor`] and steps from there, which costs O(1) per
-//! track when time moves forward by less than a few keys per call (playback); a jump backwards or
-//! far forward falls back to binary search, so any sequence of times gives the same results.
+//! The clip is sampled through a layout built with it (constant tracks hoisted, tracks that share
+//! key times located once per frame, LINEAR rotations four at a time: see `plan.rs`), with the
+//! same results as the formulas above track by track. [`Clip::sample`] finds keys by binary search
+//! (random access), once per set of shared key times. [`Clip::sample_forward`] keeps the last key
+//! in a [`SamplingCursor`] and steps from there, which costs O(1) when time moves forward by less
+//! than a few keys per call (playback); a jump backwards or far forward falls back to binary
+//! search, so any sequence of times gives the same results.
 //!
 //! ```
 //! use marey::f64::anim::*;
@@ -44,6 +47,7 @@
 //! ```
 
 use super::super::prelude::*;
+use super::plan::Channel;
 use super::slerp::slerp;
 use super::{Clip, Interpolation, MorphTrack, Track, Transform};
 use core::ops::{Add, Mul};
@@ -110,23 +114,47 @@ fn hermite<T: Copy + Add<Output = T> + Mul<Real, Output = T>>(
     v[3 * k + 1] * h00 + v[3 * k + 2] * h10 + v[3 * k + 4] * h01 + v[3 * k + 3] * h11
 }
 
+/// Where a time falls in a track's keys: segment `k`, whether exactly at key `k`, and (when
+/// not) the fraction `s` in the segment and the segment's duration `dt`.
+#[derive(Clone, Copy, Debug)]
+pub(super) struct At {
+    k: usize,
+    exact: bool,
+    s: Real,
+    dt: Real,
+}
+
+/// [`At`] for time `t` in key times `times`, the search starting from `hint` (see [`locate`]).
+#[inline(always)]
+pub(super) fn at(times: &[Real], t: Real, hint: &mut u32) -> At {
+    let (k, exact) = locate(times, t, hint);
+    let (s, dt) = if exact {
+        (0.0, 0.0)
+    } else {
+        fraction(times, k, t)
+    };
+    At { k, exact, s, dt }
+}
+
 impl Track<Vec3> {
     #[inline(always)]
     fn eval(&self, t: Real, hint: &mut u32) -> Vec3 {
-        let (k, exact) = locate(&self.times, t, hint);
+        if self.constant {
+            return self.key_value(0);
+        }
+        self.eval_at(at(&self.times, t, hint))
+    }
+
+    /// The value at a located time (not for constant tracks, which the plan hoists).
+    #[inline(always)]
+    pub(super) fn eval_at(&self, At { k, exact, s, dt }: At) -> Vec3 {
         if exact {
             return self.key_value(k);
         }
         match self.interpolation {
             Interpolation::Step => self.values[k],
-            Interpolation::Linear => {
-                let (s, _) = fraction(&self.times, k, t);
-                self.values[k] * (1.0 - s) + self.values[k + 1] * s
-            }
-            Interpolation::CubicSpline => {
-                let (s, dt) = fraction(&self.times, k, t);
-                hermite(&self.values, k, s, dt)
-            }
+            Interpolation::Linear => self.values[k] * (1.0 - s) + self.values[k + 1] * s,
+            Interpolation::CubicSpline => hermite(&self.values, k, s, dt),
         }
     }
 
@@ -141,20 +169,22 @@ impl Track<Vec3> {
 impl Track<Quat> {
     #[inline(always)]
     fn eval(&self, t: Real, hint: &mut u32) -> Quat {
-        let (k, exact) = locate(&self.times, t, hint);
+        if self.constant {
+            return self.key_value(0);
+        }
+        self.eval_at(at(&self.times, t, hint))
+    }
+
+    /// The value at a located time (not for constant tracks, which the plan hoists).
+    #[inline(always)]
+    pub(super) fn eval_at(&self, At { k, exact, s, dt }: At) -> Quat {
         if exact {
             return self.key_value(k);
         }
         match self.interpolation {
             Interpolation::Step => self.values[k],
-            Interpolation::Linear => {
-                let (s, _) = fraction(&self.times, k, t);
-                slerp(self.values[k], self.values[k + 1], self.slerp[k], s)
-            }
-            Interpolation::CubicSpline => {
-                let (s, dt) = fraction(&self.times, k, t);
-                hermite(&self.values, k, s, dt).normalize()
-            }
+            Interpolation::Linear => slerp(self.values[k], self.values[k + 1], self.slerp[k], s),
+            Interpolation::CubicSpline => hermite(&self.values, k, s, dt).normalize(),
         }
     }
 
@@ -233,6 +263,8 @@ impl Clip {
         check_len("out", out.len(), self.num_joints(), false)
     }
 
+    /// Samples through the [`Plan`](super::plan::Plan): `keys` holds one key hint per group
+    /// (forward playback), or is empty for a binary search per group.
     #[inline(always)]
     fn sample_unchecked<const FORWARD: bool>(
         &self,
@@ -241,32 +273,51 @@ impl Clip {
         rest: &[Transform],
         out: &mut [Transform],
     ) {
-        let n = out.len();
-        let (tr, ro, sc) = (
-            &self.translations[..n],
-            &self.rotations[..n],
-            &self.scales[..n],
-        );
-        for j in 0..n {
-            let mut hint = [u32::MAX; 3];
-            let hint = if FORWARD {
-                &mut keys[3 * j..3 * j + 3]
-            } else {
-                &mut hint[..]
-            };
-            let o = &mut out[j];
-            o.translation = match &tr[j] {
-                Some(track) => track.eval(t, &mut hint[0]),
-                None => rest[j].translation,
-            };
-            o.rotation = match &ro[j] {
-                Some(track) => track.eval(t, &mut hint[1]),
-                None => rest[j].rotation,
-            };
-            o.scale = match &sc[j] {
-                Some(track) => track.eval(t, &mut hint[2]),
-                None => rest[j].scale,
-            };
+        let plan = &self.plan;
+        for &(j, channel) in &plan.rest {
+            let (j, o) = (j as usize, &mut out[j as usize]);
+            match channel {
+                Channel::Translation => o.translation = rest[j].translation,
+                Channel::Rotation => o.rotation = rest[j].rotation,
+                Channel::Scale => o.scale = rest[j].scale,
+            }
+        }
+        for &(j, v) in &plan.const_translations {
+            out[j as usize].translation = v;
+        }
+        for &(j, v) in &plan.const_rotations {
+            out[j as usize].rotation = v;
+        }
+        for &(j, v) in &plan.const_scales {
+            out[j as usize].scale = v;
+        }
+        for (g, group) in plan.groups.iter().enumerate() {
+            let mut search = u32::MAX;
+            let hint = if FORWARD { &mut keys[g] } else { &mut search };
+            let at = at(&group.times, t, hint);
+            for lanes in &group.lanes {
+                lanes.eval(at.k, at.exact, at.s, out);
+            }
+            for &(j, channel) in &group.others {
+                let j = j as usize;
+                match channel {
+                    Channel::Translation => {
+                        if let Some(tr) = &self.translations[j] {
+                            out[j].translation = tr.eval_at(at);
+                        }
+                    }
+                    Channel::Rotation => {
+                        if let Some(tr) = &self.rotations[j] {
+                            out[j].rotation = tr.eval_at(at);
+                        }
+                    }
+                    Channel::Scale => {
+                        if let Some(tr) = &self.scales[j] {
+                            out[j].scale = tr.eval_at(at);
+                        }
+                    }
+                }
+            }
         }
     }
 

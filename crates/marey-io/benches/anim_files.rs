@@ -1,0 +1,280 @@
+//! The animation runtime on the real files of issue 3, item 10, against ozz-animation's figures:
+//! Fox "Walk", robot.glb "Robot_Walking", CesiumMan and CMU 01_01.bvh, each loaded with
+//! [`marey_io::load`] (which gives `f64`) and rebuilt in `f32` (ozz's precision) for the
+//! per-frame runtime benches; one thread; 60 Hz forward playback with looping. Also, for
+//! 01_01.bvh: the whole load, and the world positions of all its joint-frames.
+//!
+//! Single-thread times are **on-CPU time of the benchmark thread** (Linux
+//! `CLOCK_THREAD_CPUTIME_ID`), so that other work on a shared machine does not count;
+//! `MAREY_BENCH_WALL=1` uses wall time. The parallel bench always uses wall time.
+//!
+//! `cargo bench -p marey-io --bench anim_files` (skipped with a message when ../shared/data is
+//! missing).
+
+use std::hint::black_box;
+use std::path::{Path, PathBuf};
+use std::time::{Duration, Instant};
+
+use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use marey::f32::anim as a32;
+use marey::f64::anim as a64;
+
+fn data() -> Option<PathBuf> {
+    let d = Path::new(env!("CARGO_MANIFEST_DIR")).join("../../../shared/data");
+    d.is_dir().then_some(d)
+}
+
+/// Nanoseconds this thread has run on a CPU (`CLOCK_THREAD_CPUTIME_ID`), on Linux.
+#[cfg(target_os = "linux")]
+fn cpu_ns() -> Option<u64> {
+    #[repr(C)]
+    struct Timespec {
+        sec: i64,
+        nsec: i64,
+    }
+    extern "C" {
+        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
+    }
+    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
+    if std::env::var_os("MAREY_BENCH_WALL").is_some() {
+        return None;
+    }
+    let mut ts = Timespec { sec: 0, nsec: 0 };
+    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux) into `ts`.
+    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
+    (rc == 0).then(|| ts.sec as u64 * 1_000_000_000 + ts.nsec as u64)
+}
+
+#[cfg(not(target_os = "linux"))]
+fn cpu_ns() -> Option<u64> {
+    None
+}
+
+/// Runs `f` `iters` times and returns the thread's CPU time (or wall time) for all of them.
+fn timed(iters: u64, mut f: impl FnMut()) -> Duration {
+    let (c0, w0) = (cpu_ns(), Instant::now());
+    for _ in 0..iters {
+        f();
+    }
+    match (c0, cpu_ns()) {
+        (Some(a), Some(b)) => Duration::from_nanos(b - a),
+        _ => w0.elapsed(),
+    }
+}
+
+/// The `f32` skeleton (same runtime order) and clip of an imported `f64` scene.
+fn to_f32(sk: &a64::Skeleton, clip: &a64::Clip) -> (a32::Skeleton, a32::Clip) {
+    let mut raw = a32::RawSkeleton::default();
+    for i in 0..sk.num_joints() {
+        let r = sk.rest_pose()[i];
+        raw.joints.push(
+            a32::RawJoint::new(sk.names()[i].clone())
+                .with_children(sk.children(i).collect())
+                .with_translation(r.translation.as_vec3())
+                .with_rotation(r.rotation.as_quat())
+                .with_scale(r.scale.as_vec3()),
+        );
+    }
+    let sk32 = a32::Skeleton::from_raw(&raw).unwrap().0;
+    let times = |t: &[f64]| t.iter().map(|&x| x as f32).collect::<Vec<_>>();
+    let mut rc = a32::RawClip {
+        name: clip.name().to_string(),
+        ..a32::RawClip::default()
+    };
+    let interp = |i: a64::Interpolation| match i {
+        a64::Interpolation::Step => a32::Interpolation::Step,
+        a64::Interpolation::Linear => a32::Interpolation::Linear,
+        a64::Interpolation::CubicSpline => a32::Interpolation::CubicSpline,
+    };
+    for j in 0..sk.num_joints() {
+        if let Some(t) = clip.translation(j) {
+            rc.translations.push(a32::RawTrack {
+                joint: j,
+                interpolation: interp(t.interpolation()),
+                times: times(t.times()),
+                values: t.values().iter().map(|v| v.as_vec3()).collect(),
+            });
+        }
+        if let Some(t) = clip.rotation(j) {
+            rc.rotations.push(a32::RawTrack {
+                joint: j,
+                interpolation: interp(t.interpolation()),
+                times: times(t.times()),
+                values: t.values().iter().map(|v| v.as_quat()).collect(),
+            });
+        }
+        if let Some(t) = clip.scale(j) {
+            rc.scales.push(a32::RawTrack {
+                joint: j,
+                interpolation: interp(t.interpolation()),
+                times: times(t.times()),
+                values: t.values().iter().map(|v| v.as_vec3()).collect(),
+            });
+        }
+    }
+    let clip32 = a32::Clip::from_raw(&rc, &sk32).unwrap().0;
+    (sk32, clip32)
+}
+
+/// The files and clips of the issue, with ozz-animation's per-frame figure (ns, SSE2 build).
+const FILES: [(&str, &str, Option<f64>); 4] = [
+    (
+        "khronos-sample-models/via-bevy/Fox.glb",
+        "Walk",
+        Some(358.0),
+    ),
+    ("other-gltf/raylib/robot.glb", "Robot_Walking", Some(720.0)),
+    (
+        "khronos-sample-models/via-ozz-animation/cesium_man.gltf",
+        "0",
+        Some(292.0),
+    ),
+    ("bvh/cmu-cgspeed/01_01.bvh", "0", None),
+];
+
+fn runtime(c: &mut Criterion) {
+    let Some(d) = data() else {
+        eprintln!("anim_files skipped: ../shared/data is missing");
+        return;
+    };
+    let mut g = c.benchmark_group("anim_files");
+    for (file, clip_name, ozz) in FILES {
+        let path = d.join(file);
+        let scene = marey_io::load(&path).unwrap();
+        let ci = scene.find_clip(clip_name).unwrap();
+        let (sk, clip) = to_f32(&scene.skeleton, &scene.clips[ci]);
+        let j = sk.num_joints();
+        let stem = path.file_stem().unwrap().to_string_lossy().to_string();
+        let id = format!("{stem}/{}", clip.name());
+        eprintln!(
+            "{id}: {j} joints, {:.3} s, ozz {} ns/frame",
+            clip.duration(),
+            ozz.map_or("-".to_string(), |x| x.to_string())
+        );
+        let mut pose = vec![a32::Transform::IDENTITY; j];
+        let mut models = vec![marey::f32::Mat4::IDENTITY; j];
+        let mut cursor = a32::SamplingCursor::new(&clip);
+        let play = a32::Playback {
+            speed: 1.0,
+            looping: a32::Looping::Repeat,
+        };
+        let duration = clip.duration();
+        let step = 1.0 / 60.0;
+        g.throughput(Throughput::Elements(j as u64));
+        let mut frame = 0u32;
+        g.bench_function(
+            BenchmarkId::new("sample_forward+local_to_model", &id),
+            |b| {
+                b.iter_custom(|iters| {
+                    timed(iters, || {
+                        frame = frame.wrapping_add(1);
+                        let t = play.clip_time(frame as f32 * step, duration);
+                        clip.sample_forward(t, &mut cursor, sk.rest_pose(), &mut pose)
+                            .unwrap();
+                        a32::local_to_model(&sk, &pose, marey::f32::Mat4::IDENTITY, &mut models)
+                            .unwrap();
+                        black_box(&models);
+                    })
+                })
+            },
+        );
+        g.bench_function(BenchmarkId::new("sample_forward", &id), |b| {
+            b.iter_custom(|iters| {
+                timed(iters, || {
+                    frame = frame.wrapping_add(1);
+                    let t = play.clip_time(frame as f32 * step, duration);
+                    clip.sample_forward(t, &mut cursor, sk.rest_pose(), &mut pose)
+                        .unwrap();
+                    black_box(&pose);
+                })
+            })
+        });
+        let mut x = 0.123f32;
+        g.bench_function(BenchmarkId::new("sample_random", &id), |b| {
+            b.iter_custom(|iters| {
+                timed(iters, || {
+                    x = (x + 0.618_034) % 1.0;
+                    clip.sample(x * duration, sk.rest_pose(), &mut pose)
+                        .unwrap();
+                    black_box(&pose);
+                })
+            })
+        });
+        g.bench_function(BenchmarkId::new("local_to_model", &id), |b| {
+            b.iter_custom(|iters| {
+                timed(iters, || {
+                    a32::local_to_model(
+                        &sk,
+                        black_box(&pose),
+                        marey::f32::Mat4::IDENTITY,
+                        &mut models,
+                    )
+                    .unwrap();
+                    black_box(&models);
+                })
+            })
+        });
+    }
+    g.finish();
+}
+
+/// 01_01.bvh: the whole load into a Scene, and the world positions of every joint-frame (f64,
+/// as the Scene holds it) at the file's frame times.
+fn bvh_01_01(c: &mut Criterion) {
+    let Some(d) = data() else { return };
+    let path = d.join("bvh/cmu-cgspeed/01_01.bvh");
+    let mut g = c.benchmark_group("bvh_01_01");
+    g.sample_size(20);
+    g.bench_function("marey_io::load", |b| {
+        b.iter_custom(|iters| {
+            timed(iters, || {
+                black_box(marey_io::load(black_box(&path)).unwrap());
+            })
+        })
+    });
+    let scene = marey_io::load(&path).unwrap();
+    let (sk, clip) = (&scene.skeleton, &scene.clips[0]);
+    let marey_io::Source::Bvh { frame_time } = scene.source else {
+        unreachable!()
+    };
+    let frames = (clip.duration() / frame_time).round() as usize + 1;
+    let times: Vec<f64> = (0..frames).map(|f| f as f64 * frame_time).collect();
+    let j = sk.num_joints();
+    eprintln!("01_01: {j} joints, {frames} frames");
+    let mut poses = vec![a64::Transform::IDENTITY; frames * j];
+    let mut models = vec![marey::f64::Mat4::IDENTITY; frames * j];
+    let mut positions = vec![marey::f64::Vec3::ZERO; frames * j];
+    g.throughput(Throughput::Elements((frames * j) as u64));
+    g.bench_function("world positions, all frames, one thread", |b| {
+        b.iter_custom(|iters| {
+            timed(iters, || {
+                let mut cursor = a64::SamplingCursor::new(clip);
+                let (mut pose, mut model) = (
+                    vec![a64::Transform::IDENTITY; j],
+                    vec![marey::f64::Mat4::IDENTITY; j],
+                );
+                for (f, &t) in times.iter().enumerate() {
+                    clip.sample_forward(t, &mut cursor, sk.rest_pose(), &mut pose)
+                        .unwrap();
+                    a64::local_to_model(sk, &pose, marey::f64::Mat4::IDENTITY, &mut model).unwrap();
+                    a64::model_positions(&model, &mut positions[f * j..(f + 1) * j]).unwrap();
+                }
+                black_box(&positions);
+            })
+        })
+    });
+    g.bench_function("world positions, all frames, batch (parallel)", |b| {
+        b.iter(|| {
+            clip.sample_many(&times, sk.rest_pose(), &mut poses)
+                .unwrap();
+            a64::local_to_model_batch(sk, &poses, &[marey::f64::Mat4::IDENTITY], &mut models)
+                .unwrap();
+            a64::model_positions(&models, &mut positions).unwrap();
+            black_box(&positions);
+        })
+    });
+    g.finish();
+}
+
+criterion_group!(benches, runtime, bvh_01_01);
+criterion_main!(benches);
