@@ -45,15 +45,93 @@ fn compose(parent: &Mat4, l: &Transform) -> Mat4 {
     )
 }
 
+/// The 3 x 3 parts (rotation times scale) of four joints' local matrices, one joint per lane:
+/// `m[3 c + r]` is row `r` of column `c`. The same operations as [`compose`], four at a time.
+#[inline(always)]
+fn linear4(l: &[Transform]) -> [[Real; 4]; 9] {
+    let q = Mat4::from_cols(
+        Vec4::from(l[0].rotation),
+        Vec4::from(l[1].rotation),
+        Vec4::from(l[2].rotation),
+        Vec4::from(l[3].rotation),
+    )
+    .transpose();
+    let (x, y, z, w) = (q.x_axis, q.y_axis, q.z_axis, q.w_axis);
+    let (x2, y2, z2) = (x + x, y + y, z + z);
+    let (xx, xy, xz) = (x * x2, x * y2, x * z2);
+    let (yy, yz, zz) = (y * y2, y * z2, z * z2);
+    let (wx, wy, wz) = (w * x2, w * y2, w * z2);
+    let s = |f: fn(&Vec3) -> Real| {
+        Vec4::new(
+            f(&l[0].scale),
+            f(&l[1].scale),
+            f(&l[2].scale),
+            f(&l[3].scale),
+        )
+    };
+    let (sx, sy, sz) = (s(|v| v.x), s(|v| v.y), s(|v| v.z));
+    let one = Vec4::ONE;
+    [
+        (one - (yy + zz)) * sx,
+        (xy + wz) * sx,
+        (xz - wy) * sx,
+        (xy - wz) * sy,
+        (one - (xx + zz)) * sy,
+        (yz + wx) * sy,
+        (xz + wy) * sz,
+        (yz - wx) * sz,
+        (one - (xx + yy)) * sz,
+    ]
+    .map(|v| v.to_array())
+}
+
+/// `parent * local` from the local matrix's 3 x 3 part in lane `lane` of [`linear4`]'s result:
+/// bit for bit [`compose`].
+#[inline(always)]
+fn compose_lane(parent: &Mat4, m: &[[Real; 4]; 9], lane: usize, t: Vec3) -> Mat4 {
+    let column = |c: usize| {
+        parent.x_axis * m[3 * c][lane]
+            + parent.y_axis * m[3 * c + 1][lane]
+            + parent.z_axis * m[3 * c + 2][lane]
+    };
+    Mat4::from_cols(
+        column(0),
+        column(1),
+        column(2),
+        parent.x_axis * t.x + parent.y_axis * t.y + parent.z_axis * t.z + parent.w_axis,
+    )
+}
+
 /// The kernel: joints `from..to` of the pose, reading each parent's model matrix from `out`
-/// (which the caller has already filled for every parent outside the range).
+/// (which the caller has already filled for every parent outside the range). In `f32`, the
+/// rotation-and-scale parts of the local matrices are computed four joints at a time (SIMD
+/// lanes), then each joint is multiplied by its parent in order.
 #[inline(always)]
 fn run(parents: &[i16], local: &[Transform], root: Mat4, out: &mut [Mat4], from: usize, to: usize) {
     let (parents, local) = (&parents[..to], &local[..to]);
-    for i in from..to {
+    let parent_of = |out: &[Mat4], i: usize| {
         let p = parents[i];
         // The builder guarantees p < i, so out[p] is final here.
-        let parent = if p < 0 { root } else { out[p as usize] };
+        if p < 0 {
+            root
+        } else {
+            out[p as usize]
+        }
+    };
+    let mut i = from;
+    // Four lanes pay in f32 (glam's Vec4 is SIMD there), not in f64.
+    if Real::EPSILON > 1e-10 {
+        while i + 4 <= to {
+            let m = linear4(&local[i..i + 4]);
+            for lane in 0..4 {
+                let parent = parent_of(out, i + lane);
+                out[i + lane] = compose_lane(&parent, &m, lane, local[i + lane].translation);
+            }
+            i += 4;
+        }
+    }
+    for i in i..to {
+        let parent = parent_of(out, i);
         out[i] = compose(&parent, &local[i]);
     }
 }
@@ -186,4 +264,39 @@ pub fn model_positions(models: &[Mat4], out: &mut [Vec3]) -> Result<()> {
         *o = m.w_axis.truncate();
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The four-lane path gives bit for bit the one-joint [`compose`], and a reference built from
+    /// full matrix products agrees to rounding.
+    #[test]
+    fn lanes_match_compose() {
+        let n = 11; // two groups of four and a tail of three
+        let parents: Vec<i16> = (0..n)
+            .map(|i| if i % 3 == 0 { -1 } else { i - 1 })
+            .collect();
+        let local: Vec<Transform> = (0..n)
+            .map(|i| {
+                let a = i as Real * 0.7;
+                Transform::from_trs(
+                    Vec3::new(a.sin(), 1.0 - a, 0.3 * a),
+                    Quat::from_rotation_x(a) * Quat::from_rotation_z(0.4 - a),
+                    Vec3::new(1.0 + 0.1 * a, 0.9, 1.2 - 0.05 * a),
+                )
+            })
+            .collect();
+        let root = Mat4::from_translation(Vec3::new(0.5, -1.0, 2.0));
+        let mut out = vec![Mat4::IDENTITY; n as usize];
+        run(&parents, &local, root, &mut out, 0, n as usize);
+        for i in 0..n as usize {
+            let p = parents[i];
+            let parent = if p < 0 { root } else { out[p as usize] };
+            assert_eq!(out[i], compose(&parent, &local[i]), "joint {i}");
+            let full = parent * local[i].to_mat4();
+            assert!(out[i].abs_diff_eq(full, 1e-5), "joint {i}");
+        }
+    }
 }

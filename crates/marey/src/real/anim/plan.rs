@@ -42,13 +42,57 @@ pub(super) struct Lanes {
     pub consts: Vec<[Vec4; 3]>,
 }
 
+/// LINEAR `Vec3` tracks (translations, or scales) with the same key times, key-major:
+/// `values[k * joints.len() + i]` is key `k` of the track of `joints[i]`.
+#[derive(Clone, Debug, Default, PartialEq)]
+pub(super) struct Linear3 {
+    pub joints: Vec<u32>,
+    pub values: Vec<Vec3>,
+}
+
+impl Linear3 {
+    /// The tracks, interleaved (all of them have the same number of keys).
+    fn new(tracks: &[(u32, &Track<Vec3>)]) -> Linear3 {
+        let keys = tracks.first().map_or(0, |(_, t)| t.values.len());
+        Linear3 {
+            joints: tracks.iter().map(|&(j, _)| j).collect(),
+            values: (0..keys)
+                .flat_map(|k| tracks.iter().map(move |(_, t)| t.values[k]))
+                .collect(),
+        }
+    }
+
+    /// `out[joints[i]]` (through `set`) at segment `k` and fraction `s` (or exactly at key `k`).
+    #[inline(always)]
+    pub(super) fn eval(&self, k: usize, exact: bool, s: Real, mut set: impl FnMut(usize, Vec3)) {
+        let n = self.joints.len();
+        if n == 0 {
+            return;
+        }
+        let v0 = &self.values[k * n..(k + 1) * n];
+        if exact {
+            for (&j, &v) in self.joints.iter().zip(v0) {
+                set(j as usize, v);
+            }
+            return;
+        }
+        let v1 = &self.values[(k + 1) * n..(k + 2) * n];
+        for ((&j, &a), &b) in self.joints.iter().zip(v0).zip(v1) {
+            set(j as usize, a * (1.0 - s) + b * s);
+        }
+    }
+}
+
 /// Tracks that share key times.
 #[derive(Clone, Debug, PartialEq)]
 pub(super) struct Group {
     pub times: Vec<Real>,
     /// The group's LINEAR rotation tracks.
     pub lanes: Vec<Lanes>,
-    /// The group's other tracks, evaluated one by one: (runtime joint, channel).
+    /// The group's LINEAR translation and scale tracks.
+    pub translations: Linear3,
+    pub scales: Linear3,
+    /// The group's STEP and CUBICSPLINE tracks, evaluated one by one: (runtime joint, channel).
     pub others: Vec<(u32, Channel)>,
 }
 
@@ -56,8 +100,10 @@ pub(super) struct Group {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(super) struct Plan {
     pub groups: Vec<Group>,
-    /// Channels without a track, copied from the rest pose.
-    pub rest: Vec<(u32, Channel)>,
+    /// Joints without a translation, rotation or scale track, which take the rest pose's.
+    pub rest_translations: Vec<u32>,
+    pub rest_rotations: Vec<u32>,
+    pub rest_scales: Vec<u32>,
     /// Constant tracks.
     pub const_translations: Vec<(u32, Vec3)>,
     pub const_rotations: Vec<(u32, Quat)>,
@@ -93,12 +139,16 @@ impl Plan {
                 plan.groups.push(Group {
                     times: times.to_vec(),
                     lanes: Vec::new(),
+                    translations: Linear3::default(),
+                    scales: Linear3::default(),
                     others: Vec::new(),
                 });
                 plan.groups.len() - 1
             })
         };
         let mut linear: Vec<Vec<u32>> = Vec::new();
+        let mut lin_t: Vec<Vec<(u32, &Track<Vec3>)>> = Vec::new();
+        let mut lin_s: Vec<Vec<(u32, &Track<Vec3>)>> = Vec::new();
         for j in 0..rotations.len() {
             let ju = j as u32;
             for (channel, track) in [
@@ -106,19 +156,31 @@ impl Plan {
                 (Channel::Scale, scales[j].as_ref()),
             ] {
                 match track {
-                    None => plan.rest.push((ju, channel)),
+                    None if channel == Channel::Translation => plan.rest_translations.push(ju),
+                    None => plan.rest_scales.push(ju),
                     Some(tr) => match (tr.constant.then(|| tr.key_value(0)), channel) {
                         (Some(v), Channel::Translation) => plan.const_translations.push((ju, v)),
                         (Some(v), _) => plan.const_scales.push((ju, v)),
                         (None, _) => {
                             let g = group_of(&mut plan, &tr.times);
-                            plan.groups[g].others.push((ju, channel));
+                            let group = &mut plan.groups[g];
+                            match (tr.interpolation, channel) {
+                                (Interpolation::Linear, Channel::Translation) => {
+                                    lin_t.resize(g + 1, Vec::new());
+                                    lin_t[g].push((ju, tr));
+                                }
+                                (Interpolation::Linear, _) => {
+                                    lin_s.resize(g + 1, Vec::new());
+                                    lin_s[g].push((ju, tr));
+                                }
+                                _ => group.others.push((ju, channel)),
+                            }
                         }
                     },
                 }
             }
             match rotations[j].as_ref() {
-                None => plan.rest.push((ju, Channel::Rotation)),
+                None => plan.rest_rotations.push(ju),
                 Some(tr) => match tr.constant.then(|| tr.key_value(0)) {
                     Some(v) => plan.const_rotations.push((ju, v)),
                     None => {
@@ -134,6 +196,12 @@ impl Plan {
             }
         }
         linear.resize(plan.groups.len(), Vec::new());
+        lin_t.resize(plan.groups.len(), Vec::new());
+        lin_s.resize(plan.groups.len(), Vec::new());
+        for (group, (t, s)) in plan.groups.iter_mut().zip(lin_t.iter().zip(&lin_s)) {
+            group.translations = Linear3::new(t);
+            group.scales = Linear3::new(s);
+        }
         for (group, joints) in plan.groups.iter_mut().zip(&linear) {
             let keys = group.times.len();
             for chunk in joints.chunks(4) {
@@ -270,7 +338,10 @@ mod tests {
         );
         assert_eq!(p.const_translations, [(3, Vec3::X)]);
         assert_eq!(p.const_scales, [(8, Vec3::splat(2.0))]);
-        assert_eq!(p.rest.len(), 9 * 3 - 12);
+        let rest = p.rest_translations.len() + p.rest_rotations.len() + p.rest_scales.len();
+        assert_eq!(rest, 9 * 3 - 12);
+        assert_eq!(p.groups[0].translations.joints, [0]);
+        assert_eq!(p.groups[1].others.len(), 3);
     }
 
     /// The plan's pose is bit for bit each track sampled on its own (scalar slerp, own search),

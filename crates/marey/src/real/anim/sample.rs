@@ -274,13 +274,14 @@ impl Clip {
         out: &mut [Transform],
     ) {
         let plan = &self.plan;
-        for &(j, channel) in &plan.rest {
-            let (j, o) = (j as usize, &mut out[j as usize]);
-            match channel {
-                Channel::Translation => o.translation = rest[j].translation,
-                Channel::Rotation => o.rotation = rest[j].rotation,
-                Channel::Scale => o.scale = rest[j].scale,
-            }
+        for &j in &plan.rest_translations {
+            out[j as usize].translation = rest[j as usize].translation;
+        }
+        for &j in &plan.rest_rotations {
+            out[j as usize].rotation = rest[j as usize].rotation;
+        }
+        for &j in &plan.rest_scales {
+            out[j as usize].scale = rest[j as usize].scale;
         }
         for &(j, v) in &plan.const_translations {
             out[j as usize].translation = v;
@@ -298,6 +299,11 @@ impl Clip {
             for lanes in &group.lanes {
                 lanes.eval(at.k, at.exact, at.s, out);
             }
+            let (k, exact, s) = (at.k, at.exact, at.s);
+            group
+                .translations
+                .eval(k, exact, s, |j, v| out[j].translation = v);
+            group.scales.eval(k, exact, s, |j, v| out[j].scale = v);
             for &(j, channel) in &group.others {
                 let j = j as usize;
                 match channel {
