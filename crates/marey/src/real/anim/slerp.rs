@@ -10,17 +10,21 @@
 use super::super::prelude::*;
 
 /// glTF's slerp constants for the segment `q0 -> q1` (unit): `[a, cot a, s / sin a]`.
+///
+/// With the half-chords `u = |s q1 - q0|` and `v = |s q1 + q0|` (`u = 2 sin(a/2)`,
+/// `v = 2 cos(a/2)`): `a = 2 atan2(u, v)`, and `sin a = 2uv / (u² + v²)`,
+/// `cos a = (v² - u²) / (u² + v²)` need no further trigonometry.
 pub(super) fn slerp_constants(q0: Quat, q1: Quat) -> [Real; 3] {
     let d = q0.dot(q1);
     let s: Real = if d < 0.0 { -1.0 } else { 1.0 };
-    // The angle between q0 and s q1 from half-chords: accurate where acos(|d|) is not.
-    let a = 2.0 * (q1 * s - q0).length().atan2((q1 * s + q0).length());
+    let (u, v) = ((q1 * s - q0).length(), (q1 * s + q0).length());
+    let a = 2.0 * u.atan2(v);
     if a < Real::EPSILON {
         // Linear interpolation (the spec's limit): flagged by a = 0, then `[0, 0, s]`.
         [0.0, 0.0, s]
     } else {
-        let (sin_a, cos_a) = a.sin_cos();
-        [a, cos_a / sin_a, s / sin_a]
+        let (uv2, r2) = (2.0 * u * v, u * u + v * v);
+        [a, (v * v - u * u) / uv2, s * r2 / uv2]
     }
 }
 
@@ -145,6 +149,22 @@ mod tests {
                     "lane {l}, s = {s}"
                 );
             }
+        }
+    }
+
+    #[test]
+    fn constants_match_trigonometry() {
+        let tol: Real = if Real::EPSILON < 1e-10 { 1e-14 } else { 2e-6 };
+        for i in 1..200 {
+            let b = i as Real * 0.031;
+            let q0 = Quat::from_rotation_y(0.3);
+            let q1 = q0 * Quat::from_rotation_x(b);
+            let [a, cot, inv] = slerp_constants(q0, q1);
+            let angle = (q0.dot(q1).abs().min(1.0)).acos();
+            assert!((a - angle).abs() < tol.max(4.0 * Real::EPSILON / a), "{b}: {a} {angle}");
+            assert!((cot - 1.0 / a.tan()).abs() < tol * (1.0 + cot.abs()) / a, "{b}: {cot}");
+            let sign = q0.dot(q1).signum();
+            assert!((inv - sign / a.sin()).abs() < tol * inv.abs() / a, "{b}: {inv}");
         }
     }
 
