@@ -60,8 +60,8 @@ pub fn scene_from_bvh(bvh: &Bvh, name: &str, mode: PositionMode, path: &Path) ->
             }
         }
     }
-    let (clip, cw) =
-        Clip::from_raw(&clip, &skeleton).map_err(|e| Error::engine(path, "the BVH motion", e))?;
+    let (clip, cw) = Clip::from_raw_owned(clip, &skeleton)
+        .map_err(|e| Error::engine(path, "the BVH motion", e))?;
     let file = path.display();
     let mut warnings = bvh.warnings.clone();
     warnings.extend(cw.into_iter().map(|w| format!("{file}: {w}")));
@@ -228,7 +228,7 @@ pub fn resample(skeleton: &Skeleton, clip: &Clip, frame_time: f64, path: &Path) 
             });
         }
     }
-    Clip::from_raw(&raw, skeleton)
+    Clip::from_raw_owned(raw, skeleton)
         .map(|(c, _)| c)
         .map_err(|e| Error::engine(path, "the resampled clip", e))
 }

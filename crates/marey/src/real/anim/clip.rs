@@ -12,7 +12,6 @@
 
 use super::super::prelude::*;
 use super::plan::{constant, Plan};
-use super::slerp::slerp_constants;
 use super::wide;
 use super::{Interpolation, RawClip, RawTrack, Skeleton, Warning, UNIT_TOLERANCE};
 
@@ -22,9 +21,6 @@ pub struct Track<T> {
     pub(super) interpolation: Interpolation,
     pub(super) times: Vec<Real>,
     pub(super) values: Vec<T>,
-    /// LINEAR rotations only: per segment `[a, cot a, s / sin a]`, `a` the angle of glTF's slerp,
-    /// `s` the sign of the dot; empty otherwise.
-    pub(super) slerp: Vec<[Real; 3]>,
     /// Whether every sample is the first key's value (see [`plan`](super::plan)).
     pub(super) constant: bool,
 }
@@ -164,7 +160,7 @@ fn joint_of(
 }
 
 fn build_vec3(
-    raw: &[RawTrack<Vec3>],
+    raw: Vec<RawTrack<Vec3>>,
     skeleton: &Skeleton,
     what: &'static str,
 ) -> Result<Vec<Option<Track<Vec3>>>> {
@@ -178,9 +174,8 @@ fn build_vec3(
         }
         let mut track = Track {
             interpolation: tr.interpolation,
-            times: tr.times.clone(),
-            values: tr.values.clone(),
-            slerp: Vec::new(),
+            times: tr.times,
+            values: tr.values,
             constant: false,
         };
         track.constant = constant(&track, Vec3::ZERO).is_some();
@@ -207,7 +202,7 @@ pub(super) fn normalized(q: Quat, norm: Real) -> Quat {
 }
 
 fn build_rotations(
-    raw: &[RawTrack<Quat>],
+    raw: Vec<RawTrack<Quat>>,
     skeleton: &Skeleton,
     warnings: &mut Vec<Warning>,
 ) -> Result<Vec<Option<Track<Quat>>>> {
@@ -217,7 +212,7 @@ fn build_rotations(
         let j = joint_of(skeleton, tr.joint, &mut seen, "rotations")?;
         check_times("times", &tr.times, tr.interpolation, tr.values.len(), 1)?;
         let per = tr.interpolation.values_per_key();
-        let mut values = tr.values.clone();
+        let mut values = tr.values;
         for (k, v) in values.iter_mut().enumerate() {
             check_finite("rotations", &v.to_array()).map_err(|e| with_index(e, k))?;
             if per == 3 && k % 3 != 1 {
@@ -241,19 +236,10 @@ fn build_rotations(
             }
             *v = normalized(*v, norm);
         }
-        let slerp = if tr.interpolation == Interpolation::Linear {
-            values
-                .windows(2)
-                .map(|w| slerp_constants(w[0], w[1]))
-                .collect()
-        } else {
-            Vec::new()
-        };
         let mut track = Track {
             interpolation: tr.interpolation,
-            times: tr.times.clone(),
+            times: tr.times,
             values,
-            slerp,
             constant: false,
         };
         track.constant = constant(&track, Quat::from_xyzw(0.0, 0.0, 0.0, 0.0)).is_some();
@@ -276,12 +262,28 @@ impl Clip {
     /// other than keys (or 3 x keys for CUBICSPLINE, times `count` for morph weights)
     /// ([`Error::Length`]); non-finite values; zero rotation values ([`Error::Degenerate`]).
     pub fn from_raw(raw: &RawClip, skeleton: &Skeleton) -> Result<(Clip, Vec<Warning>)> {
+        Clip::from_raw_owned(raw.clone(), skeleton)
+    }
+
+    /// As [`from_raw`](Clip::from_raw), taking the raw clip by value: its key arrays move into
+    /// the clip instead of being copied (importers build a raw clip only to convert it).
+    ///
+    /// # Errors
+    /// As [`from_raw`](Clip::from_raw).
+    pub fn from_raw_owned(raw: RawClip, skeleton: &Skeleton) -> Result<(Clip, Vec<Warning>)> {
+        let RawClip {
+            name,
+            translations,
+            rotations,
+            scales,
+            weights: raw_weights,
+        } = raw;
         let mut warnings = Vec::new();
-        let translations = build_vec3(&raw.translations, skeleton, "translations")?;
-        let rotations = build_rotations(&raw.rotations, skeleton, &mut warnings)?;
-        let scales = build_vec3(&raw.scales, skeleton, "scales")?;
-        let mut weights = Vec::with_capacity(raw.weights.len());
-        for m in &raw.weights {
+        let translations = build_vec3(translations, skeleton, "translations")?;
+        let rotations = build_rotations(rotations, skeleton, &mut warnings)?;
+        let scales = build_vec3(scales, skeleton, "scales")?;
+        let mut weights = Vec::with_capacity(raw_weights.len());
+        for m in raw_weights {
             if m.count == 0 {
                 return Err(Error::InvalidArgument {
                     what: "count",
@@ -293,18 +295,18 @@ impl Clip {
             weights.push(MorphTrack {
                 node: m.node,
                 interpolation: m.interpolation,
-                times: m.times.clone(),
+                times: m.times,
                 count: m.count,
-                values: m.values.clone(),
+                values: m.values,
             });
         }
-        let all_times = raw
-            .translations
+        let all_times = (translations
             .iter()
-            .chain(&raw.scales)
-            .map(|t| &t.times)
-            .chain(raw.rotations.iter().map(|t| &t.times))
-            .chain(raw.weights.iter().map(|t| &t.times));
+            .chain(&scales)
+            .flatten()
+            .map(|t| &t.times))
+        .chain(rotations.iter().flatten().map(|t| &t.times))
+        .chain(weights.iter().map(|t| &t.times));
         let (mut start, mut duration) = (Real::INFINITY, 0.0);
         for times in all_times {
             start = start.min(times[0]);
@@ -313,7 +315,7 @@ impl Clip {
         let plan = Plan::new(&translations, &rotations, &scales);
         let clip = Clip {
             plan,
-            name: raw.name.clone(),
+            name,
             duration,
             start: if start.is_finite() { start } else { 0.0 },
             translations,

@@ -17,9 +17,10 @@
 //! [`sample`](super::sample).
 
 use super::super::prelude::*;
-use super::slerp::slerp_weights4;
+use super::slerp::{slerp_constants, slerp_weights4};
 use super::{Interpolation, Track};
 use std::collections::HashMap;
+use std::hash::{Hash, Hasher};
 
 /// Which part of a [`Transform`](super::Transform) a track drives.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
@@ -110,6 +111,29 @@ pub(super) struct Plan {
     pub const_scales: Vec<(u32, Vec3)>,
 }
 
+/// FNV-1a over whole words: a fast hash for key times (collisions only cost a comparison).
+struct Fnv(u64);
+
+impl Hasher for Fnv {
+    fn finish(&self) -> u64 {
+        self.0
+    }
+    fn write(&mut self, bytes: &[u8]) {
+        for &b in bytes {
+            self.write_u64(u64::from(b));
+        }
+    }
+    fn write_u32(&mut self, x: u32) {
+        self.write_u64(u64::from(x));
+    }
+    fn write_u64(&mut self, x: u64) {
+        self.0 = (self.0 ^ x).wrapping_mul(0x0100_0000_01b3);
+    }
+    fn write_usize(&mut self, x: usize) {
+        self.write_u64(x as u64);
+    }
+}
+
 /// The value of a track whose every sample is that value, if it is one.
 /// `zero` is the type's zero (CUBICSPLINE tangents must be zero too).
 pub(super) fn constant<T: Copy + PartialEq>(track: &Track<T>, zero: T) -> Option<T> {
@@ -132,19 +156,27 @@ impl Plan {
         scales: &[Option<Track<Vec3>>],
     ) -> Plan {
         let mut plan = Plan::default();
-        let mut by_times: HashMap<Vec<_>, usize> = HashMap::new();
+        // Groups by a hash of their times' bits, confirmed by comparing the times.
+        let mut by_hash: HashMap<u64, Vec<usize>> = HashMap::new();
         let mut group_of = |plan: &mut Plan, times: &[Real]| -> usize {
-            let key: Vec<_> = times.iter().map(|t| t.to_bits()).collect();
-            *by_times.entry(key).or_insert_with(|| {
-                plan.groups.push(Group {
-                    times: times.to_vec(),
-                    lanes: Vec::new(),
-                    translations: Linear3::default(),
-                    scales: Linear3::default(),
-                    others: Vec::new(),
-                });
-                plan.groups.len() - 1
-            })
+            let mut h = Fnv(0xcbf2_9ce4_8422_2325);
+            times.len().hash(&mut h);
+            for t in times {
+                t.to_bits().hash(&mut h);
+            }
+            let same = by_hash.entry(h.finish()).or_default();
+            if let Some(&g) = same.iter().find(|&&g| plan.groups[g].times == times) {
+                return g;
+            }
+            plan.groups.push(Group {
+                times: times.to_vec(),
+                lanes: Vec::new(),
+                translations: Linear3::default(),
+                scales: Linear3::default(),
+                others: Vec::new(),
+            });
+            same.push(plan.groups.len() - 1);
+            plan.groups.len() - 1
         };
         let mut linear: Vec<Vec<u32>> = Vec::new();
         let mut lin_t: Vec<Vec<(u32, &Track<Vec3>)>> = Vec::new();
@@ -213,7 +245,10 @@ impl Plan {
                     len: chunk.len(),
                     values: (0..keys).map(|k| tracks.map(|t| t.values[k])).collect(),
                     consts: (0..keys - 1)
-                        .map(|k| [0, 1, 2].map(|c| Vec4::from_array(tracks.map(|t| t.slerp[k][c]))))
+                        .map(|k| {
+                            let c = tracks.map(|t| slerp_constants(t.values[k], t.values[k + 1]));
+                            [0, 1, 2].map(|i| Vec4::from_array(c.map(|c| c[i])))
+                        })
                         .collect(),
                 });
             }

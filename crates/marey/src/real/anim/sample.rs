@@ -9,7 +9,8 @@
 //! - `LINEAR` rotations: `a = acos(|d|)`, `d = v_k · v_{k+1}`, `sign = d / |d|`, then
 //!   `sin(a (1 - s)) / sin(a) v_k + sign sin(a s) / sin(a) v_{k+1}`, the short arc whatever the
 //!   keys' signs; linear (with the sign) where `a` is below [`Real::EPSILON`]. The constants of
-//!   each segment are computed when the clip is built (see [`slerp`](super::slerp) for how);
+//!   each segment are computed when the clip is built for [`Clip::sample`], per call for
+//!   [`Track::sample`] (see [`slerp`](super::slerp) for how);
 //! - `CUBICSPLINE`: Hermite,
 //!   `p = (2s³ - 3s² + 1) v_k + Δ (s³ - 2s² + s) b_k + (-2s³ + 3s²) v_{k+1} + Δ (s³ - s²) a_{k+1}`
 //!   with `Δ = t_{k+1} - t_k`, `b_k` the out-tangent of key `k` and `a_{k+1}` the in-tangent of
@@ -48,7 +49,7 @@
 
 use super::super::prelude::*;
 use super::plan::Channel;
-use super::slerp::slerp;
+use super::slerp::{slerp, slerp_constants};
 use super::{Clip, Interpolation, MorphTrack, Track, Transform};
 use core::ops::{Add, Mul};
 
@@ -183,7 +184,10 @@ impl Track<Quat> {
         }
         match self.interpolation {
             Interpolation::Step => self.values[k],
-            Interpolation::Linear => slerp(self.values[k], self.values[k + 1], self.slerp[k], s),
+            Interpolation::Linear => {
+                let (v0, v1) = (self.values[k], self.values[k + 1]);
+                slerp(v0, v1, slerp_constants(v0, v1), s)
+            }
             Interpolation::CubicSpline => hermite(&self.values, k, s, dt).normalize(),
         }
     }
