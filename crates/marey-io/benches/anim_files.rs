@@ -225,11 +225,18 @@ fn bvh_01_01(c: &mut Criterion) {
     let path = d.join("bvh/cmu-cgspeed/01_01.bvh");
     let mut g = c.benchmark_group("bvh_01_01");
     g.sample_size(20);
+    // The load alone: each Scene is dropped outside the timed part.
     g.bench_function("marey_io::load", |b| {
         b.iter_custom(|iters| {
-            timed(iters, || {
-                black_box(marey_io::load(black_box(&path)).unwrap());
-            })
+            let mut total = Duration::ZERO;
+            for _ in 0..iters {
+                let mut scene = None;
+                total += timed(1, || {
+                    scene = Some(marey_io::load(black_box(&path)).unwrap())
+                });
+                drop(black_box(scene));
+            }
+            total
         })
     });
     let scene = marey_io::load(&path).unwrap();

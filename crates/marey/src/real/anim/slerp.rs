@@ -161,10 +161,19 @@ mod tests {
             let q1 = q0 * Quat::from_rotation_x(b);
             let [a, cot, inv] = slerp_constants(q0, q1);
             let angle = (q0.dot(q1).abs().min(1.0)).acos();
-            assert!((a - angle).abs() < tol.max(4.0 * Real::EPSILON / a), "{b}: {a} {angle}");
-            assert!((cot - 1.0 / a.tan()).abs() < tol * (1.0 + cot.abs()) / a, "{b}: {cot}");
+            assert!(
+                (a - angle).abs() < tol.max(4.0 * Real::EPSILON / a),
+                "{b}: {a} {angle}"
+            );
+            assert!(
+                (cot - 1.0 / a.tan()).abs() < tol * (1.0 + cot.abs()) / a,
+                "{b}: {cot}"
+            );
             let sign = q0.dot(q1).signum();
-            assert!((inv - sign / a.sin()).abs() < tol * inv.abs() / a, "{b}: {inv}");
+            assert!(
+                (inv - sign / a.sin()).abs() < tol * inv.abs() / a,
+                "{b}: {inv}"
+            );
         }
     }
 
