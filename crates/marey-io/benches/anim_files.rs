@@ -13,7 +13,7 @@
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
-use std::time::{Duration, Instant};
+use std::time::Duration;
 
 use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
 use marey::f32::anim as a32;
@@ -24,43 +24,9 @@ fn data() -> Option<PathBuf> {
     d.is_dir().then_some(d)
 }
 
-/// Nanoseconds this thread has run on a CPU (`CLOCK_THREAD_CPUTIME_ID`), on Linux.
-#[cfg(target_os = "linux")]
-fn cpu_ns() -> Option<u64> {
-    #[repr(C)]
-    struct Timespec {
-        sec: i64,
-        nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
-    }
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    if std::env::var_os("MAREY_BENCH_WALL").is_some() {
-        return None;
-    }
-    let mut ts = Timespec { sec: 0, nsec: 0 };
-    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux) into `ts`.
-    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    (rc == 0).then(|| ts.sec as u64 * 1_000_000_000 + ts.nsec as u64)
-}
-
-#[cfg(not(target_os = "linux"))]
-fn cpu_ns() -> Option<u64> {
-    None
-}
-
-/// Runs `f` `iters` times and returns the thread's CPU time (or wall time) for all of them.
-fn timed(iters: u64, mut f: impl FnMut()) -> Duration {
-    let (c0, w0) = (cpu_ns(), Instant::now());
-    for _ in 0..iters {
-        f();
-    }
-    match (c0, cpu_ns()) {
-        (Some(a), Some(b)) => Duration::from_nanos(b - a),
-        _ => w0.elapsed(),
-    }
-}
+#[path = "../../marey/benches/common/timing.rs"]
+mod timing;
+use timing::timed;
 
 /// The `f32` skeleton (same runtime order) and clip of an imported `f64` scene.
 fn to_f32(sk: &a64::Skeleton, clip: &a64::Clip) -> (a32::Skeleton, a32::Clip) {

@@ -13,45 +13,10 @@ use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Through
 use marey::f32::anim::*;
 use marey::f32::{Mat4, Quat, Vec3};
 use std::hint::black_box;
-use std::time::{Duration, Instant};
 
-/// Nanoseconds this thread has run on a CPU (`CLOCK_THREAD_CPUTIME_ID`), on Linux.
-#[cfg(target_os = "linux")]
-fn cpu_ns() -> Option<u64> {
-    #[repr(C)]
-    struct Timespec {
-        sec: i64,
-        nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
-    }
-    const CLOCK_THREAD_CPUTIME_ID: i32 = 3;
-    if std::env::var_os("MAREY_BENCH_WALL").is_some() {
-        return None;
-    }
-    let mut ts = Timespec { sec: 0, nsec: 0 };
-    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux) into `ts`.
-    let rc = unsafe { clock_gettime(CLOCK_THREAD_CPUTIME_ID, &mut ts) };
-    (rc == 0).then(|| ts.sec as u64 * 1_000_000_000 + ts.nsec as u64)
-}
-
-#[cfg(not(target_os = "linux"))]
-fn cpu_ns() -> Option<u64> {
-    None
-}
-
-/// Runs `f` `iters` times and returns the thread's CPU time (or wall time) for all of them.
-fn timed(iters: u64, mut f: impl FnMut()) -> Duration {
-    let (c0, w0) = (cpu_ns(), Instant::now());
-    for _ in 0..iters {
-        f();
-    }
-    match (c0, cpu_ns()) {
-        (Some(a), Some(b)) => Duration::from_nanos(b - a),
-        _ => w0.elapsed(),
-    }
-}
+#[path = "common/timing.rs"]
+mod timing;
+use timing::timed;
 
 /// A humanoid-like tree: a spine chain with limbs of 4 hanging off every third spine joint.
 fn skeleton(joints: usize) -> Skeleton {

@@ -24,48 +24,9 @@ use marey::f32::{Mat4, Quat, Vec3};
 use std::hint::black_box;
 use std::time::{Duration, Instant};
 
-/// Nanoseconds this thread (`CLOCK_THREAD_CPUTIME_ID`, 3) or the whole process (all threads,
-/// `CLOCK_PROCESS_CPUTIME_ID`, 2) has run on a CPU, on Linux.
-#[cfg(target_os = "linux")]
-fn clock_ns(clock: i32) -> Option<u64> {
-    #[repr(C)]
-    struct Timespec {
-        sec: i64,
-        nsec: i64,
-    }
-    extern "C" {
-        fn clock_gettime(clock: i32, ts: *mut Timespec) -> i32;
-    }
-    if std::env::var_os("MAREY_BENCH_WALL").is_some() {
-        return None;
-    }
-    let mut ts = Timespec { sec: 0, nsec: 0 };
-    // SAFETY: clock_gettime writes one timespec (two 64-bit fields on 64-bit Linux) into `ts`.
-    let rc = unsafe { clock_gettime(clock, &mut ts) };
-    (rc == 0).then(|| ts.sec as u64 * 1_000_000_000 + ts.nsec as u64)
-}
-
-#[cfg(not(target_os = "linux"))]
-fn clock_ns(_: i32) -> Option<u64> {
-    None
-}
-
-/// Runs `f` `iters` times and returns the CPU time of `clock` (or wall time) for all of them.
-fn timed_on(clock: i32, iters: u64, mut f: impl FnMut()) -> Duration {
-    let (c0, w0) = (clock_ns(clock), Instant::now());
-    for _ in 0..iters {
-        f();
-    }
-    match (c0, clock_ns(clock)) {
-        (Some(a), Some(b)) => Duration::from_nanos(b - a),
-        _ => w0.elapsed(),
-    }
-}
-
-/// The benchmark thread's CPU time.
-fn timed(iters: u64, f: impl FnMut()) -> Duration {
-    timed_on(3, iters, f)
-}
+#[path = "common/timing.rs"]
+mod timing;
+use timing::timed;
 
 /// A small deterministic generator (xorshift).
 struct Rng(u64);
@@ -201,7 +162,7 @@ fn bench(c: &mut Criterion) {
         for (name, method) in METHODS {
             group.bench_function(BenchmarkId::new(format!("{name}/2t"), label), |b| {
                 b.iter_custom(|iters| {
-                    timed_on(2, iters, || {
+                    timing::timed_on(timing::PROCESS, iters, || {
                         pool.install(|| {
                             skin_frames(&m, method, &all, &[], &mut fpos, &mut fnrm, &mut [])
                                 .unwrap()
