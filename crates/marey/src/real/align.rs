@@ -18,7 +18,7 @@
 use super::axis_angle::quat_from_rotvec;
 use super::matrix::{best_rotation_rows, det_rows, quat_from_rows_assume_valid, quat_to_rows};
 use super::prelude::*;
-use super::quat::{mul_arr, rotate_arr, wide};
+use super::quat::{mul_arr, rotate_arr};
 
 /// The rotation with the smallest angle taking the direction of `from` to that of `to` (any
 /// non-zero lengths). Antiparallel vectors give a 180° turn about an axis perpendicular to

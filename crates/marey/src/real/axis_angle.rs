@@ -20,7 +20,7 @@
 //! ```
 
 use super::prelude::*;
-use super::quat::{canonical_arr, wide};
+use super::quat::canonical_arr;
 
 /// The quaternion of the rotation by `angle` radians about `axis` (any non-zero length; it is
 /// normalised).

@@ -24,7 +24,7 @@ use super::matrix::{
     det_rows, is_orthogonal_rows, nearest_rotation_rows, quat_from_rows_assume_valid, quat_to_rows,
 };
 use super::prelude::*;
-use super::quat::{canonical_arr, mul_arr, rotate_arr, wide};
+use super::quat::{canonical_arr, mul_arr, rotate_arr};
 
 pub use super::euler::euler_make_continuous;
 

@@ -463,11 +463,6 @@ pub fn interpolate_pair(
 // ----------------------------------------------------------------------------------------------
 // Keyed slerp.
 
-/// A value of either precision as the `f64` the error type stores.
-fn wide<T: Into<f64>>(x: T) -> f64 {
-    x.into()
-}
-
 /// Key times, checked once: finite, at least `needed` of them, strictly increasing.
 ///
 /// Shared by [`Slerp`], [`Squad`](super::squad::Squad) and

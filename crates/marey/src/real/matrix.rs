@@ -24,7 +24,7 @@
 //! ```
 
 use super::prelude::*;
-use super::quat::{canonical_arr, wide};
+use super::quat::canonical_arr;
 
 /// Row-major `[Real; 9]` of a glam matrix.
 #[inline]

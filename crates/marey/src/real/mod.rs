@@ -6,7 +6,15 @@
 #[allow(unused_imports)]
 pub(crate) mod prelude {
     pub(crate) use super::super::{consts, Mat3, Mat4, Quat, Real, Vec2, Vec3, Vec4};
+    pub(crate) use super::wide;
     pub(crate) use crate::error::{check_finite, check_finite_rows, check_len, Error, Result};
+}
+
+/// A value as `f64`, the precision [`Error`](crate::Error) and the anim warnings store numbers in
+/// (generic, so that it is no "useless conversion" in the f64 build). The one definition: every
+/// module takes it from the prelude.
+pub(crate) fn wide<T: Into<f64>>(x: T) -> f64 {
+    x.into()
 }
 
 pub mod align;

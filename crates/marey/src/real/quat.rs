@@ -30,13 +30,6 @@
 
 use super::prelude::*;
 
-/// A value as `f64`, the precision [`Error`] stores (a no-op in `marey::f64`).
-#[allow(clippy::useless_conversion)]
-#[inline]
-pub(crate) fn wide(x: Real) -> f64 {
-    x.into()
-}
-
 /// Series-safe `sin(x) / x`.
 #[inline]
 pub(crate) fn sinc(x: Real) -> Real {

@@ -36,7 +36,6 @@
 //! ```
 
 use super::super::prelude::*;
-use super::wide;
 use super::Transform;
 
 /// One input of [`blend()`] or [`add`]: a pose, a weight, and optionally one weight per joint.

@@ -12,7 +12,6 @@
 
 use super::super::prelude::*;
 use super::plan::{constant, Plan};
-use super::wide;
 use super::{Interpolation, RawClip, RawTrack, Skeleton, Warning, UNIT_TOLERANCE};
 
 /// A validated track of one channel of one joint. Read-only; see the module doc for its rules.

@@ -90,12 +90,6 @@ pub use skin::{RawSkin, Skin};
 pub use transform::Transform;
 pub use warning::Warning;
 
-/// A value as `f64`, the precision [`Error`] and [`Warning`] store numbers in (generic, so that it
-/// reads the same in `marey::f32` and `marey::f64`).
-fn wide<T: Into<f64>>(x: T) -> f64 {
-    x.into()
-}
-
 /// Builders normalise every rotation they are given; those whose norm differs from 1 by more than
 /// this are also reported as [`Warning::NonUnitQuat`] (smaller errors are rounding in the source
 /// file, e.g. quaternions stored as f32 or with 6 decimals).

@@ -20,7 +20,6 @@
 
 use super::super::prelude::*;
 use super::clip::normalized;
-use super::wide;
 use super::{Transform, Warning, UNIT_TOLERANCE};
 
 /// The parent index of a root joint in [`Skeleton::parents`].

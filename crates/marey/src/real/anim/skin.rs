@@ -1,7 +1,6 @@
 //! Skins: the joints a mesh is bound to, their inverse bind matrices, and the skinning matrices.
 
 use super::super::prelude::*;
-use super::wide;
 use super::Skeleton;
 
 /// An editable skin, as glTF stores one: joints by raw index and one inverse bind matrix each

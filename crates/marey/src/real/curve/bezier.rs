@@ -57,7 +57,7 @@
 //! ```
 
 use super::super::super::prelude::*;
-use super::{wide, Curve, CurveValue, Extrapolate, Extrapolation, Interval, Keys, Sample};
+use super::{Curve, CurveValue, Extrapolate, Extrapolation, Interval, Keys, Sample};
 
 /// How a Bezier key's handle is placed; see the module docs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]

@@ -2,7 +2,7 @@
 //! the segment that holds a time.
 
 use super::super::super::prelude::*;
-use super::{wide, Interval};
+use super::Interval;
 
 /// Key times: finite, strictly increasing, at least as many as the curve kind needs.
 ///

@@ -409,12 +409,6 @@ pub fn evaluate_into<V: CurveValue, C: Curve<V> + Sync>(
     Ok(())
 }
 
-/// A [`Real`] as `f64`, for error values (generic, so that it is no "useless conversion" in
-/// the f64 build).
-pub(crate) fn wide<T: Into<f64>>(x: T) -> f64 {
-    x.into()
-}
-
 /// Checks that `values` has one item per key and that every component is finite; errors name
 /// the key index and the value.
 pub(crate) fn check_values<V: CurveValue>(

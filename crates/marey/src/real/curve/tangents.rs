@@ -34,7 +34,7 @@
 //! `scipy.interpolate.CubicSpline(bc_type='natural')`.
 
 use super::super::super::prelude::*;
-use super::{check_values, wide, CurveValue, HermiteCurve, Keys};
+use super::{check_values, CurveValue, HermiteCurve, Keys};
 
 /// The knot parametrisation of a Catmull-Rom curve.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]

@@ -1,7 +1,6 @@
 //! [`Influences`]: which joints move each vertex, and how much.
 
 use super::super::prelude::*;
-use super::wide;
 
 /// Weights of a vertex whose sum differs from 1 by more than this are counted in
 /// [`InfluenceReport::renormalised`] (all weights are normalised; smaller errors are rounding,

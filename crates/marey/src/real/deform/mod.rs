@@ -67,8 +67,3 @@ pub use dual_quat::DualQuat;
 pub use influences::{InfluenceReport, Influences, WEIGHT_TOLERANCE};
 pub use mesh::{MorphTarget, RawMesh, SkinnedMesh};
 pub use palette::{Method, Palette};
-
-/// A value as `f64`, the precision [`Error`](crate::Error) stores numbers in.
-fn wide<T: Into<f64>>(x: T) -> f64 {
-    x.into()
-}

@@ -140,7 +140,7 @@ pub(super) fn check_matrices(matrices: &[Mat4]) -> Result<()> {
             return Err(Error::NonFinite {
                 what: "matrices",
                 index,
-                value: super::wide(v),
+                value: wide(v),
             });
         }
     }

@@ -79,10 +79,6 @@ pub struct Baked {
     pub results: Vec<Option<IkResult>>,
 }
 
-fn wide<T: Into<f64>>(x: T) -> f64 {
-    x.into()
-}
-
 fn invalid(what: &'static str, message: String) -> Error {
     Error::InvalidArgument { what, message }
 }

@@ -5,10 +5,6 @@ use super::super::anim::{Skeleton, Transform};
 use super::super::prelude::*;
 use super::{Chain, JointLimit, Target};
 
-fn wide<T: Into<f64>>(x: T) -> f64 {
-    x.into()
-}
-
 /// "No parent inside the solved joints": the joint hangs from [`Workspace`]'s base matrix.
 pub(crate) const OUTSIDE: usize = usize::MAX;
 
