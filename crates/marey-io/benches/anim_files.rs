@@ -8,6 +8,9 @@
 //! `CLOCK_THREAD_CPUTIME_ID`), so that other work on a shared machine does not count;
 //! `MAREY_BENCH_WALL=1` uses wall time. The parallel bench always uses wall time.
 //!
+//! `MAREY_PORTABLE=1` runs the baseline x86-64 build of the hot loops instead of the AVX2 one
+//! (see `marey::simd`).
+//!
 //! `cargo bench -p marey-io --bench anim_files` (skipped with a message when ../shared/data is
 //! missing).
 
@@ -98,7 +101,16 @@ const FILES: [(&str, &str, Option<f64>); 4] = [
     ("bvh/cmu-cgspeed/01_01.bvh", "0", None),
 ];
 
+/// Honours `MAREY_PORTABLE=1` (see the module documentation).
+fn portable() {
+    if std::env::var_os("MAREY_PORTABLE").is_some_and(|v| v == "1") {
+        eprintln!("MAREY_PORTABLE=1: the baseline build of the hot loops");
+        marey::simd::force_portable(true);
+    }
+}
+
 fn runtime(c: &mut Criterion) {
+    portable();
     let Some(d) = data() else {
         eprintln!("anim_files skipped: ../shared/data is missing");
         return;
@@ -187,6 +199,7 @@ fn runtime(c: &mut Criterion) {
 /// 01_01.bvh: the whole load into a Scene, and the world positions of every joint-frame (f64,
 /// as the Scene holds it) at the file's frame times.
 fn bvh_01_01(c: &mut Criterion) {
+    portable();
     let Some(d) = data() else { return };
     let path = d.join("bvh/cmu-cgspeed/01_01.bvh");
     let mut g = c.benchmark_group("bvh_01_01");

@@ -41,5 +41,7 @@
 pub mod error;
 pub mod f32;
 pub mod f64;
+#[doc(hidden)]
+pub mod simd;
 
 pub use error::{Error, Result};

@@ -220,6 +220,25 @@ macro_rules! suite {
                         }
                     }
                     let (sk, _) = Skeleton::from_raw(&raw).unwrap();
+                    // The FK order: every joint once, each after its parent, by depth.
+                    let order = sk.by_depth();
+                    let mut seen = vec![false; n];
+                    let depth = |mut j: usize| {
+                        let mut d = 0;
+                        while let Some(p) = sk.parent(j) {
+                            (j, d) = (p, d + 1);
+                        }
+                        d
+                    };
+                    for (k, &j) in order.iter().enumerate() {
+                        let j = j as usize;
+                        assert!(!seen[j] && sk.parent(j).is_none_or(|p| seen[p]), "n = {n}");
+                        seen[j] = true;
+                        if k > 0 {
+                            assert!(depth(order[k - 1] as usize) <= depth(j), "n = {n}");
+                        }
+                    }
+                    assert!(seen.iter().all(|&s| s), "n = {n}");
                     let root = Mat4::from_rotation_translation(
                         Quat::from_rotation_y(0.7),
                         Vec3::new(1.0, 2.0, 3.0),

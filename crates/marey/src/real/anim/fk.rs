@@ -48,7 +48,7 @@ fn compose(parent: &Mat4, l: &Transform) -> Mat4 {
 /// The 3 x 3 parts (rotation times scale) of four joints' local matrices, one joint per lane:
 /// `m[3 c + r]` is row `r` of column `c`. The same operations as [`compose`], four at a time.
 #[inline(always)]
-fn linear4(l: &[Transform]) -> [[Real; 4]; 9] {
+fn linear4(l: [&Transform; 4]) -> [[Real; 4]; 9] {
     let q = Mat4::from_cols(
         Vec4::from(l[0].rotation),
         Vec4::from(l[1].rotation),
@@ -102,38 +102,61 @@ fn compose_lane(parent: &Mat4, m: &[[Real; 4]; 9], lane: usize, t: Vec3) -> Mat4
     )
 }
 
-/// The kernel: joints `from..to` of the pose, reading each parent's model matrix from `out`
-/// (which the caller has already filled for every parent outside the range). In `f32`, the
-/// rotation-and-scale parts of the local matrices are computed four joints at a time (SIMD
-/// lanes), then each joint is multiplied by its parent in order.
+/// The kernel: the `count` joints `joint(0), joint(1), ...` of the pose, in that order, each
+/// reading its parent's model matrix from `out` (so every parent comes earlier in the order, or
+/// is outside it and already final in `out`). In `f32`, the rotation-and-scale parts of the
+/// local matrices are computed four joints at a time (SIMD lanes), then each joint is multiplied
+/// by its parent.
+///
+/// The order matters for speed, not for the results (every joint gets the same operations):
+/// in depth-first order each joint of a chain waits on the one before it (a multiply and two
+/// additions, about 15 cycles), while in the order of [`Skeleton::by_depth`] consecutive joints
+/// are mostly independent and the processor overlaps them.
 #[inline(always)]
-fn run(parents: &[i16], local: &[Transform], root: Mat4, out: &mut [Mat4], from: usize, to: usize) {
-    let (parents, local) = (&parents[..to], &local[..to]);
+fn run(
+    parents: &[i16],
+    local: &[Transform],
+    root: Mat4,
+    out: &mut [Mat4],
+    count: usize,
+    joint: impl Fn(usize) -> usize,
+) {
     let parent_of = |out: &[Mat4], i: usize| {
         let p = parents[i];
-        // The builder guarantees p < i, so out[p] is final here.
         if p < 0 {
             root
         } else {
             out[p as usize]
         }
     };
-    let mut i = from;
+    let mut n = 0;
     // Four lanes pay in f32 (glam's Vec4 is SIMD there), not in f64.
     if Real::EPSILON > 1e-10 {
-        while i + 4 <= to {
-            let m = linear4(&local[i..i + 4]);
-            for lane in 0..4 {
-                let parent = parent_of(out, i + lane);
-                out[i + lane] = compose_lane(&parent, &m, lane, local[i + lane].translation);
+        while n + 4 <= count {
+            let idx = [joint(n), joint(n + 1), joint(n + 2), joint(n + 3)];
+            let m = linear4(idx.map(|i| &local[i]));
+            for (lane, &i) in idx.iter().enumerate() {
+                let parent = parent_of(out, i);
+                out[i] = compose_lane(&parent, &m, lane, local[i].translation);
             }
-            i += 4;
+            n += 4;
         }
     }
-    for i in i..to {
+    for n in n..count {
+        let i = joint(n);
         let parent = parent_of(out, i);
         out[i] = compose(&parent, &local[i]);
     }
+}
+
+/// All joints of a pose, in the order of [`Skeleton::by_depth`].
+#[inline(always)]
+fn run_all(skeleton: &Skeleton, local: &[Transform], root: Mat4, out: &mut [Mat4]) {
+    let order = skeleton.by_depth();
+    let (local, out) = (&local[..order.len()], &mut out[..order.len()]);
+    run(skeleton.parents(), local, root, out, order.len(), |n| {
+        order[n] as usize
+    });
 }
 
 fn check(skeleton: &Skeleton, local: &[Transform], out: &[Mat4]) -> Result<()> {
@@ -153,7 +176,10 @@ pub fn local_to_model(
     out: &mut [Mat4],
 ) -> Result<()> {
     check(skeleton, local, out)?;
-    run(skeleton.parents(), local, root, out, 0, out.len());
+    crate::simd::dispatch(
+        #[inline(always)]
+        || run_all(skeleton, local, root, out),
+    );
     Ok(())
 }
 
@@ -180,13 +206,14 @@ pub fn local_to_model_from(
             ),
         });
     }
-    run(
-        skeleton.parents(),
-        local,
-        root,
-        out,
-        joint,
-        skeleton.subtree_end(joint),
+    let end = skeleton.subtree_end(joint);
+    crate::simd::dispatch(
+        #[inline(always)]
+        || {
+            run(skeleton.parents(), local, root, out, end - joint, |n| {
+                joint + n
+            })
+        },
     );
     Ok(())
 }
@@ -224,15 +251,11 @@ pub fn local_to_model_batch(
     let frames = local.len() / j;
     check_len("out", out.len(), local.len(), false)?;
     check_len("roots", roots.len(), frames, true)?;
-    let parents = skeleton.parents();
     let frame = |(f, (l, o)): (usize, (&[Transform], &mut [Mat4]))| {
-        run(
-            parents,
-            l,
-            roots[if roots.len() == 1 { 0 } else { f }],
-            o,
-            0,
-            j,
+        let root = roots[if roots.len() == 1 { 0 } else { f }];
+        crate::simd::dispatch(
+            #[inline(always)]
+            || run_all(skeleton, l, root, o),
         );
     };
     #[cfg(feature = "parallel")]
@@ -290,7 +313,10 @@ mod tests {
             .collect();
         let root = Mat4::from_translation(Vec3::new(0.5, -1.0, 2.0));
         let mut out = vec![Mat4::IDENTITY; n as usize];
-        run(&parents, &local, root, &mut out, 0, n as usize);
+        // By depth, as `Skeleton::by_depth` orders them: lanes hold joints that are not
+        // consecutive, and every parent comes from an earlier group.
+        let order = [0, 3, 6, 9, 1, 4, 7, 10, 2, 5, 8];
+        run(&parents, &local, root, &mut out, n as usize, |k| order[k]);
         for i in 0..n as usize {
             let p = parents[i];
             let parent = if p < 0 { root } else { out[p as usize] };

@@ -340,7 +340,10 @@ impl Clip {
     /// have [`num_joints`](Clip::num_joints) items.
     pub fn sample(&self, time: Real, rest: &[Transform], out: &mut [Transform]) -> Result<()> {
         self.check(time, rest, out)?;
-        self.sample_unchecked::<false>(time, &mut [], rest, out);
+        crate::simd::dispatch(
+            #[inline(always)]
+            || self.sample_unchecked::<false>(time, &mut [], rest, out),
+        );
         Ok(())
     }
 
@@ -359,7 +362,10 @@ impl Clip {
     ) -> Result<()> {
         self.check(time, rest, out)?;
         check_len("cursor", cursor.keys.len(), 3 * self.num_joints(), false)?;
-        self.sample_unchecked::<true>(time, &mut cursor.keys, rest, out);
+        crate::simd::dispatch(
+            #[inline(always)]
+            || self.sample_unchecked::<true>(time, &mut cursor.keys, rest, out),
+        );
         Ok(())
     }
 
@@ -384,7 +390,10 @@ impl Clip {
             return Ok(());
         }
         let frame = |(t, pose): (&Real, &mut [Transform])| {
-            self.sample_unchecked::<false>(*t, &mut [], rest, pose);
+            crate::simd::dispatch(
+                #[inline(always)]
+                || self.sample_unchecked::<false>(*t, &mut [], rest, pose),
+            );
         };
         #[cfg(feature = "parallel")]
         {

@@ -203,6 +203,10 @@ pub struct Skeleton {
     to_raw: Vec<usize>,
     from_raw: Vec<usize>,
     subtree_end: Vec<usize>,
+    /// The joints ordered by depth (roots first, then their children, ...; depth-first order
+    /// within a depth): the order forward kinematics computes them in, so that consecutive
+    /// joints do not wait on each other (see `fk.rs`).
+    by_depth: Vec<u16>,
 }
 
 impl Skeleton {
@@ -228,6 +232,7 @@ impl Skeleton {
             names: Vec::with_capacity(n),
             rest: Vec::with_capacity(n),
             subtree_end: (1..=n).collect(),
+            by_depth: Vec::new(),
             to_raw,
             from_raw,
         };
@@ -256,6 +261,15 @@ impl Skeleton {
                 skeleton.subtree_end[p] = skeleton.subtree_end[p].max(skeleton.subtree_end[i]);
             }
         }
+        let mut depth = vec![0usize; n];
+        for i in 0..n {
+            if let Some(p) = skeleton.parent(i) {
+                depth[i] = depth[p] + 1;
+            }
+        }
+        // `raw.parents()` limits skeletons to i16 indices, so every index fits in u16.
+        skeleton.by_depth = (0..n as u16).collect();
+        skeleton.by_depth.sort_by_key(|&i| depth[i as usize]);
         Ok((skeleton, warnings))
     }
 
@@ -290,6 +304,13 @@ impl Skeleton {
     #[must_use]
     pub fn subtree_end(&self, i: usize) -> usize {
         self.subtree_end[i]
+    }
+
+    /// The joints ordered by depth, each after its parent (the order of
+    /// [`local_to_model`](super::local_to_model)'s work).
+    #[must_use]
+    pub fn by_depth(&self) -> &[u16] {
+        &self.by_depth
     }
 
     /// The joint names, in runtime order.
