@@ -101,7 +101,11 @@ pub(super) struct Group {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(super) struct Plan {
     pub groups: Vec<Group>,
-    /// Joints without a translation, rotation or scale track, which take the rest pose's.
+    /// Joints with at least two channels from the rest pose: copied whole from it, first (three
+    /// wide stores, where copying their channels one by one would take four or five), and then
+    /// their animated channel written over.
+    pub rest_joints: Vec<u32>,
+    /// The other joints' channels without a track, which take the rest pose's.
     pub rest_translations: Vec<u32>,
     pub rest_rotations: Vec<u32>,
     pub rest_scales: Vec<u32>,
@@ -253,6 +257,25 @@ impl Plan {
                 });
             }
         }
+        let mut from_rest = vec![0u8; rotations.len()];
+        for list in [
+            &plan.rest_translations,
+            &plan.rest_rotations,
+            &plan.rest_scales,
+        ] {
+            for &j in list {
+                from_rest[j as usize] += 1;
+            }
+        }
+        let whole = |j: &u32| from_rest[*j as usize] >= 2;
+        plan.rest_joints = (0..rotations.len() as u32).filter(whole).collect();
+        for list in [
+            &mut plan.rest_translations,
+            &mut plan.rest_rotations,
+            &mut plan.rest_scales,
+        ] {
+            list.retain(|j| !whole(j));
+        }
         plan
     }
 }
@@ -373,8 +396,10 @@ mod tests {
         );
         assert_eq!(p.const_translations, [(3, Vec3::X)]);
         assert_eq!(p.const_scales, [(8, Vec3::splat(2.0))]);
+        // Joints 1, 2, 5, 6, 7 and 8 have one track: two channels from rest, copied whole.
+        assert_eq!(p.rest_joints, [1, 2, 5, 6, 7, 8]);
         let rest = p.rest_translations.len() + p.rest_rotations.len() + p.rest_scales.len();
-        assert_eq!(rest, 9 * 3 - 12);
+        assert_eq!(rest + 2 * p.rest_joints.len(), 9 * 3 - 12);
         assert_eq!(p.groups[0].translations.joints, [0]);
         assert_eq!(p.groups[1].others.len(), 3);
     }

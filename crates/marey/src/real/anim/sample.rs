@@ -278,6 +278,9 @@ impl Clip {
         out: &mut [Transform],
     ) {
         let plan = &self.plan;
+        for &j in &plan.rest_joints {
+            out[j as usize] = rest[j as usize];
+        }
         for &j in &plan.rest_translations {
             out[j as usize].translation = rest[j as usize].translation;
         }
