@@ -8,8 +8,9 @@ under 2 ms). The local poses are the clip sampled at every frame time; numpy com
 by frame in one vectorised pass per joint (quaternion to matrix for all joint-frames at once,
 then ``W[:, j] = W[:, parent] @ L[:, j]``, batched over the frames), float64 like marey's Python
 face. Both answers are compared before timing; the best of ``--repeat`` runs is kept.
-``--threads`` sets RAYON_NUM_THREADS for marey before it is imported (numpy's batched matmul
-here is single-threaded). Needs ../shared/data (or ``--file``).
+``--threads`` sets RAYON_NUM_THREADS for marey before it is imported, and numpy's
+OPENBLAS_NUM_THREADS (numpy's batched matmul here is single-threaded anyway, but idle BLAS
+threads spin and count as CPU time). Needs ../shared/data (or ``--file``).
 """
 
 from __future__ import annotations
@@ -80,6 +81,10 @@ def main() -> None:
         print(f"skipped: {args.file} is missing")
         return
     os.environ["RAYON_NUM_THREADS"] = str(args.threads)
+    # numpy's BLAS threads spin for a while after each call, and that counts as this process's
+    # CPU time: give them the same thread count.
+    for var in ("OPENBLAS_NUM_THREADS", "OMP_NUM_THREADS"):
+        os.environ.setdefault(var, str(args.threads))
 
     import numpy as np
 

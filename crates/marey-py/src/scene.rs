@@ -63,6 +63,7 @@ fn mat_from_rows(m: &[f64; 16]) -> Mat4 {
 }
 
 /// A glam matrix to row-major 16 numbers.
+#[inline(always)]
 fn mat_to_rows(m: &Mat4) -> [f64; 16] {
     m.transpose().to_cols_array()
 }
@@ -104,6 +105,7 @@ fn write_pose(poses: &[Transform], t: &mut [[f64; 3]], r: &mut [[f64; 4]], s: &m
 }
 
 /// Writes model matrices (row-major) and/or their translation columns.
+#[inline(always)]
 fn write_models(
     models: &[Mat4],
     matrices: Option<&mut [[f64; 16]]>,
@@ -165,9 +167,15 @@ where
         || (Vec::new(), Vec::new()),
         |scratch: &mut Scratch, (b, (m, p))| {
             let range = b * per..((b + 1) * per).min(frames);
-            block(range, scratch)?;
-            write_models(&scratch.1, m, p);
-            Ok(())
+            // The conversions in and out are compiled into the engine's AVX2 build too.
+            marey::simd::dispatch(
+                #[inline(always)]
+                || {
+                    block(range, scratch)?;
+                    write_models(&scratch.1, m, p);
+                    Ok(())
+                },
+            )
         },
     )
 }
@@ -381,23 +389,30 @@ impl SkeletonCore {
         let j = sk.num_joints();
         py.detach(|| {
             let roots: Vec<Mat4> = roots.iter().map(mat_from_rows).collect();
-            by_blocks(frames, j, om, op, |range, (local, models)| {
-                let rows = range.start * j..range.end * j;
-                local.clear();
-                local.extend(
-                    t[rows.clone()]
-                        .iter()
-                        .zip(&r[rows.clone()])
-                        .zip(&s[rows])
-                        .map(|((t, r), s)| Transform {
-                            translation: Vec3::from_array(*t),
-                            rotation: Quat::from_array(*r),
-                            scale: Vec3::from_array(*s),
-                        }),
-                );
-                models.resize(local.len(), Mat4::IDENTITY);
-                local_to_model_batch(sk, local, roots_of(&roots, range), models)
-            })
+            by_blocks(
+                frames,
+                j,
+                om,
+                op,
+                #[inline(always)]
+                |range, (local, models)| {
+                    let rows = range.start * j..range.end * j;
+                    local.clear();
+                    local.extend(
+                        t[rows.clone()]
+                            .iter()
+                            .zip(&r[rows.clone()])
+                            .zip(&s[rows])
+                            .map(|((t, r), s)| Transform {
+                                translation: Vec3::from_array(*t),
+                                rotation: Quat::from_array(*r),
+                                scale: Vec3::from_array(*s),
+                            }),
+                    );
+                    models.resize(local.len(), Mat4::IDENTITY);
+                    local_to_model_batch(sk, local, roots_of(&roots, range), models)
+                },
+            )
         })
         .py()
     }
@@ -600,12 +615,19 @@ impl ClipCore {
         py.detach(|| {
             check_times(ts)?;
             let roots: Vec<Mat4> = roots.iter().map(mat_from_rows).collect();
-            by_blocks(ts.len(), j, om, op, |range, (poses, models)| {
-                poses.resize(range.len() * j, Transform::IDENTITY);
-                models.resize(range.len() * j, Mat4::IDENTITY);
-                sample_block(clip, &ts[range.clone()], sk.rest_pose(), poses)?;
-                local_to_model_batch(sk, poses, roots_of(&roots, range), models)
-            })
+            by_blocks(
+                ts.len(),
+                j,
+                om,
+                op,
+                #[inline(always)]
+                |range, (poses, models)| {
+                    poses.resize(range.len() * j, Transform::IDENTITY);
+                    models.resize(range.len() * j, Mat4::IDENTITY);
+                    sample_block(clip, &ts[range.clone()], sk.rest_pose(), poses)?;
+                    local_to_model_batch(sk, poses, roots_of(&roots, range), models)
+                },
+            )
         })
         .py()
     }

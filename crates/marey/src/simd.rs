@@ -17,10 +17,10 @@ pub fn force_portable(on: bool) {
     PORTABLE.store(on, Ordering::Relaxed);
 }
 
-/// Runs `f` in the AVX2 build where the CPU has it. `f` should be `#[inline(always)]` (as should
-/// what it calls) so that its body is compiled into that build.
+/// Runs `f` in the AVX2 build where the CPU has it (the Python bindings use it too). `f` should
+/// be `#[inline(always)]` (as should what it calls) so that its body is compiled into that build.
 #[inline(always)]
-pub(crate) fn dispatch<R>(f: impl FnOnce() -> R) -> R {
+pub fn dispatch<R>(f: impl FnOnce() -> R) -> R {
     #[cfg(target_arch = "x86_64")]
     {
         #[target_feature(enable = "avx2,fma")]
