@@ -243,6 +243,27 @@ def test_many_frames_any_order(cmu: marey.Scene) -> None:
         np.testing.assert_array_equal(a, b[1234])
 
 
+def test_large_matrix_output_any_alignment(cmu: marey.Scene) -> None:
+    """Batches of matrices over 4 MiB are stored past the caches, in whole 32-byte rows or in
+    halves depending on the output's alignment: every alignment numpy can give (8, 16, 32 bytes)
+    gets exactly the numbers of small batches, which are stored the ordinary way."""
+    sk, clip = cmu.skeleton, cmu.clips[0]
+    j = sk.num_joints
+    times = np.arange(1200) * 0.01  # 1200 x 38 matrices: 5.6 MB
+    t, r, s = (a.reshape(-1, a.shape[-1]) for a in clip.sample(times))
+    small = np.concatenate([sk.world_matrices(clip, times[i : i + 100]) for i in range(0, times.size, 100)])
+    n = times.size * j
+    for offset in range(4):  # in float64s: 0 to 3 x 8 bytes past a 32-byte boundary
+        buf = np.empty(n * 16 + 8)
+        start = (-buf.ctypes.data // 8) % 4 + offset
+        out = buf[start : start + n * 16].reshape(n, 16)
+        assert out.ctypes.data % 32 == 8 * offset
+        sk._core.world(t, r, s, np.eye(4).reshape(1, 16), out, None)
+        np.testing.assert_array_equal(out.reshape(-1, j, 4, 4), small)
+        clip._core.world(sk._core, times, np.eye(4).reshape(1, 16), out, None)
+        np.testing.assert_array_equal(out.reshape(-1, j, 4, 4), small)
+
+
 def read_walk_csv() -> tuple[list[str], np.ndarray]:
     with open(need(WALK_POS), newline="") as f:
         rows = list(csv.reader(f))

@@ -104,17 +104,89 @@ fn write_pose(poses: &[Transform], t: &mut [[f64; 3]], r: &mut [[f64; 4]], s: &m
     }
 }
 
+/// Matrices to row-major rows (`out[i] = mat_to_rows(&models[i])`). With AVX where the CPU has
+/// it: four 4-wide rows per matrix from half-column loads and four interleaves, instead of
+/// sixteen single-number copies, and, with `stream`, stored past the caches (non-temporal) when
+/// `out` is 32-byte aligned: a batch's matrices (13 MB for 01_01.bvh) are more than the caches
+/// hold, and ordinary stores first read every line they write from memory. Moves only: the same
+/// numbers either way.
+#[inline(always)]
+fn matrices_to_rows(models: &[Mat4], out: &mut [[f64; 16]], stream: bool) {
+    #[cfg(target_arch = "x86_64")]
+    if std::arch::is_x86_feature_detected!("avx") {
+        // SAFETY: the CPU has AVX, checked just above.
+        return unsafe { matrices_to_rows_avx(models, out, stream) };
+    }
+    let _ = stream;
+    for (o, m) in out.iter_mut().zip(models) {
+        *o = mat_to_rows(m);
+    }
+}
+
+/// [`matrices_to_rows`] in AVX.
+///
+/// # Safety
+/// The CPU must support AVX.
+#[cfg(target_arch = "x86_64")]
+#[target_feature(enable = "avx")]
+unsafe fn matrices_to_rows_avx(models: &[Mat4], out: &mut [[f64; 16]], stream: bool) {
+    use std::arch::x86_64::{
+        __m256d, _mm256_castpd256_pd128, _mm256_extractf128_pd, _mm256_loadu2_m128d,
+        _mm256_storeu_pd, _mm256_stream_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd, _mm_sfence,
+        _mm_stream_pd,
+    };
+    // Every row starts 32 bytes after the one before, so one check covers them all. numpy's
+    // large arrays usually start 16 bytes into a page: rows are then streamed in halves.
+    let at = out.as_ptr() as usize;
+    let (whole, halves) = (
+        stream && at.is_multiple_of(32),
+        stream && at.is_multiple_of(16),
+    );
+    // SAFETY: `p` is valid for 4 numbers, and aligned as each kind of non-temporal store needs
+    // (checked above).
+    let store = |p: *mut f64, v: __m256d| unsafe {
+        if whole {
+            _mm256_stream_pd(p, v)
+        } else if halves {
+            _mm_stream_pd(p, _mm256_castpd256_pd128(v));
+            _mm_stream_pd(p.add(2), _mm256_extractf128_pd(v, 1));
+        } else {
+            _mm256_storeu_pd(p, v)
+        }
+    };
+    for (o, m) in out.iter_mut().zip(models) {
+        // Column c is c[4 c..4 c + 4]; row r of the result is o[4 r..4 r + 4].
+        let c: &[f64; 16] = m.as_ref();
+        let (c, o) = (c.as_ptr(), o.as_mut_ptr());
+        // SAFETY: every offset read is below 16 of `c`'s 16 numbers, and every 4-number store
+        // starts at most at 12 of `o`'s 16; unaligned loads and stores.
+        unsafe {
+            // (c0[k], c0[k+1] | c2[k], c2[k+1]) and the same of columns 1 and 3, for k = 0, 2:
+            // interleaving them gives rows k and k + 1.
+            for k in [0, 2] {
+                let a = _mm256_loadu2_m128d(c.add(8 + k), c.add(k));
+                let b = _mm256_loadu2_m128d(c.add(12 + k), c.add(4 + k));
+                store(o.add(4 * k), _mm256_unpacklo_pd(a, b));
+                store(o.add(4 * k + 4), _mm256_unpackhi_pd(a, b));
+            }
+        }
+    }
+    if halves {
+        // Non-temporal stores are weakly ordered: make them visible before returning.
+        _mm_sfence();
+    }
+}
+
 /// Writes model matrices (row-major) and/or their translation columns.
 #[inline(always)]
 fn write_models(
     models: &[Mat4],
     matrices: Option<&mut [[f64; 16]]>,
     positions: Option<&mut [[f64; 3]]>,
+    stream: bool,
 ) {
     if let Some(out) = matrices {
-        for (o, m) in out.iter_mut().zip(models) {
-            *o = mat_to_rows(m);
-        }
+        matrices_to_rows(models, out, stream);
     }
     if let Some(out) = positions {
         for (o, m) in out.iter_mut().zip(models) {
@@ -152,6 +224,8 @@ where
     }
     let per = (BLOCK / joints).max(1);
     let rows = per * joints;
+    // Matrices bigger than this go past the caches (see `matrices_to_rows`).
+    let stream = frames * joints * std::mem::size_of::<[f64; 16]>() >= 4 << 20;
     let n = frames.div_ceil(per);
     let mut om: Vec<Option<&mut [[f64; 16]]>> = match matrices {
         Some(o) => o.chunks_mut(rows).map(Some).collect(),
@@ -172,7 +246,7 @@ where
                 #[inline(always)]
                 || {
                     block(range, scratch)?;
-                    write_models(&scratch.1, m, p);
+                    write_models(&scratch.1, m, p, stream);
                     Ok(())
                 },
             )
