@@ -33,32 +33,44 @@ pub fn scene_from_bvh(bvh: &Bvh, name: &str, mode: PositionMode, path: &Path) ->
     }
     let (skeleton, _) =
         Skeleton::from_raw(&raw).map_err(|e| Error::engine(path, "the BVH hierarchy", e))?;
-    let (t, r) = bvh.local_poses(mode);
-    let frames = r.len().checked_div(nj).unwrap_or(0);
+    let frames = if nj == 0 { 0 } else { bvh.pose_frames() };
     let times: Vec<f64> = (0..frames).map(|f| f as f64 * bvh.frame_time).collect();
     let mut clip = RawClip {
         name: name.to_string(),
         ..RawClip::default()
     };
     if frames > 0 {
-        for (j, joint) in bvh.joints.iter().enumerate() {
-            if joint.channels.iter().any(|c| c.is_rotation()) {
-                clip.rotations.push(RawTrack {
-                    joint: j,
-                    interpolation: Interpolation::Linear,
-                    times: times.clone(),
-                    values: (0..frames).map(|f| r[f * nj + j]).collect(),
-                });
-            }
-            if joint.channels.iter().any(|c| !c.is_rotation()) {
-                clip.translations.push(RawTrack {
-                    joint: j,
-                    interpolation: Interpolation::Linear,
-                    times: times.clone(),
-                    values: (0..frames).map(|f| t[f * nj + j]).collect(),
-                });
+        // Each joint's tracks (index in clip.rotations / clip.translations), filled frame by
+        // frame straight from the motion rows.
+        fn track<T>(times: &[f64], joint: usize) -> RawTrack<T> {
+            RawTrack {
+                joint,
+                interpolation: Interpolation::Linear,
+                times: times.to_vec(),
+                values: Vec::with_capacity(times.len()),
             }
         }
+        let mut slots = Vec::with_capacity(nj);
+        for (j, joint) in bvh.joints.iter().enumerate() {
+            let rotation = joint.channels.iter().any(|c| c.is_rotation()).then(|| {
+                clip.rotations.push(track(&times, j));
+                clip.rotations.len() - 1
+            });
+            let translation = joint.channels.iter().any(|c| !c.is_rotation()).then(|| {
+                clip.translations.push(track(&times, j));
+                clip.translations.len() - 1
+            });
+            slots.push((rotation, translation));
+        }
+        bvh.for_each_local_pose(mode, |_, j, t, r| {
+            let (rotation, translation) = slots[j];
+            if let Some(i) = rotation {
+                clip.rotations[i].values.push(r);
+            }
+            if let Some(i) = translation {
+                clip.translations[i].values.push(t);
+            }
+        });
     }
     let (clip, cw) = Clip::from_raw_owned(clip, &skeleton)
         .map_err(|e| Error::engine(path, "the BVH motion", e))?;

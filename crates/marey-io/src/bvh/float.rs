@@ -4,6 +4,9 @@
 //! whose exponent satisfies `|e| <= 22` is one IEEE multiplication or division of two exactly
 //! representable numbers, hence correctly rounded, which is what `str::parse` returns. Every
 //! other text (more digits, larger exponents, `inf`, `nan`, malformed) goes to `str::parse`.
+//!
+//! [`parse_prefix`] is the fast path alone, run on the file's bytes where a value starts: the
+//! motion loop reads each value in one pass instead of finding its end and then parsing it.
 
 /// Exact powers of ten up to 10^22 (all representable in `f64`).
 const POW10: [f64; 23] = [
@@ -35,19 +38,25 @@ fn slow(b: &[u8]) -> Option<f64> {
 
 #[inline(always)]
 fn fast(b: &[u8]) -> Option<f64> {
+    match parse_prefix(b, 0) {
+        Some((v, end)) if end == b.len() => Some(v),
+        _ => None,
+    }
+}
+
+/// The fast path on the longest decimal `[+-]digits[.digits][(e|E)[+-]digits]` at `b[start..]`:
+/// its value and the index just past it, or `None` where the fast path does not apply (no digit,
+/// more than 19 digits, more than 4 exponent digits, a mantissa over 2^53, `|e| > 22`). When the
+/// byte at the returned index ends the token (or there is none), the value is bit for bit
+/// `str::parse` of the token `b[start..end]`; when it does not, the token is something else and
+/// must go to [`parse_bytes`].
+#[inline(always)]
+pub(crate) fn parse_prefix(b: &[u8], start: usize) -> Option<(f64, usize)> {
     let n = b.len();
-    let mut i = 0;
-    let neg = match b.first() {
-        Some(b'-') => {
-            i = 1;
-            true
-        }
-        Some(b'+') => {
-            i = 1;
-            false
-        }
-        _ => false,
-    };
+    // The sign without a branch: half of the values in motion data are negative.
+    let first = b.get(start).copied().unwrap_or(0);
+    let neg = first == b'-';
+    let mut i = start + usize::from(neg || first == b'+');
     let mut m: u64 = 0;
     let mut digits = 0u32;
     let mut frac = 0i32;
@@ -82,18 +91,18 @@ fn fast(b: &[u8]) -> Option<f64> {
             }
             _ => false,
         };
-        let start = i;
+        let digits_at = i;
         let mut x: i32 = 0;
-        while i < n && b[i].is_ascii_digit() && i - start < 4 {
+        while i < n && b[i].is_ascii_digit() && i - digits_at < 4 {
             x = x * 10 + i32::from(b[i] - b'0');
             i += 1;
         }
-        if i == start {
+        if i == digits_at {
             return None;
         }
         e += if eneg { -x } else { x };
     }
-    if i != n || m > (1u64 << 53) || !(-22..=22).contains(&e) {
+    if m > (1u64 << 53) || !(-22..=22).contains(&e) {
         return None;
     }
     let v = m as f64;
@@ -102,12 +111,12 @@ fn fast(b: &[u8]) -> Option<f64> {
     } else {
         v / POW10[(-e) as usize]
     };
-    Some(if neg { -v } else { v })
+    Some((if neg { -v } else { v }, i))
 }
 
 #[cfg(test)]
 mod tests {
-    use super::parse;
+    use super::{parse, parse_prefix};
 
     fn same(s: &str) {
         let a = parse(s).map(f64::to_bits);
@@ -115,58 +124,84 @@ mod tests {
         assert_eq!(a, b, "{s:?}");
     }
 
+    const EDGE_CASES: [&str; 47] = [
+        "0",
+        "-0",
+        "-0.0",
+        "+1",
+        "1.",
+        ".5",
+        "-.5",
+        ".",
+        "-",
+        "+",
+        "",
+        "1e",
+        "1e+",
+        "1e-",
+        "1e5",
+        "1E-5",
+        "1.5e22",
+        "1e23",
+        "1e-22",
+        "1e-23",
+        "9007199254740992",
+        "9007199254740993",
+        "9007199254740993.0",
+        "0.1",
+        "0.2",
+        "0.3",
+        "123456789012345678",
+        "1234567890123456789",
+        "12345678901234567890",
+        "00000000000000000000001",
+        "inf",
+        "-inf",
+        "NaN",
+        "nan",
+        "infinity",
+        "1.0.0",
+        "1e5e5",
+        "--1",
+        "1-",
+        "0x10",
+        "1_0",
+        "3.14159265358979323846",
+        "-61.086524",
+        "8.333333e-03",
+        "1.0E+00",
+        "1e0000022",
+        "1e00023",
+    ];
+
     #[test]
     fn equals_std_on_edge_cases() {
-        for s in [
-            "0",
-            "-0",
-            "-0.0",
-            "+1",
-            "1.",
-            ".5",
-            "-.5",
-            ".",
-            "-",
-            "+",
-            "",
-            "1e",
-            "1e+",
-            "1e-",
-            "1e5",
-            "1E-5",
-            "1.5e22",
-            "1e23",
-            "1e-22",
-            "1e-23",
-            "9007199254740992",
-            "9007199254740993",
-            "9007199254740993.0",
-            "0.1",
-            "0.2",
-            "0.3",
-            "123456789012345678",
-            "1234567890123456789",
-            "12345678901234567890",
-            "00000000000000000000001",
-            "inf",
-            "-inf",
-            "NaN",
-            "nan",
-            "infinity",
-            "1.0.0",
-            "1e5e5",
-            "--1",
-            "1-",
-            "0x10",
-            "1_0",
-            "3.14159265358979323846",
-            "-61.086524",
-            "8.333333e-03",
-            "1.0E+00",
-            "1e0000022",
-            "1e00023",
-        ] {
+        for s in EDGE_CASES {
             same(s);
+        }
+    }
+
+    /// `parse_prefix` inside a buffer: where it gives a value that ends at a separator, that is
+    /// the whole token and its value is `str::parse`'s; where the token goes on, the caller
+    /// falls back to `parse_bytes`.
+    #[test]
+    fn prefix_in_a_buffer_equals_std_on_edge_cases() {
+        for s in EDGE_CASES {
+            for sep in ["", " ", "\n", "\t", "\r\n", "x", "-", "e5", ".5"] {
+                let buf = format!("7 {s}{sep}");
+                let b = buf.as_bytes();
+                let token_end = b[2..]
+                    .iter()
+                    .position(|c| c.is_ascii_whitespace())
+                    .map_or(b.len(), |p| p + 2);
+                if let Some((v, end)) = parse_prefix(b, 2) {
+                    if b.get(end).is_none_or(|c| c.is_ascii_whitespace()) {
+                        assert_eq!(end, token_end, "{buf:?}");
+                        let expect = buf[2..end].parse::<f64>().ok().map(f64::to_bits);
+                        assert_eq!(Some(v.to_bits()), expect, "{buf:?}");
+                    }
+                }
+            }
         }
     }
 

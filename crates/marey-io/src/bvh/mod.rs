@@ -233,43 +233,66 @@ impl Bvh {
     #[must_use]
     pub fn local_poses(&self, mode: PositionMode) -> (Vec<Vec3>, Vec<Quat>) {
         let nj = self.joints.len();
-        let nc = self.channel_count;
+        let n = self.pose_frames() * nj;
+        let (mut t, mut r) = (vec![Vec3::ZERO; n], vec![Quat::IDENTITY; n]);
+        self.for_each_local_pose(mode, |f, j, tj, rj| {
+            t[f * nj + j] = tj;
+            r[f * nj + j] = rj;
+        });
+        (t, r)
+    }
+
+    /// The number of frames [`local_poses`](Bvh::local_poses) gives: `frame_count`, or fewer
+    /// when `motion` holds fewer.
+    pub(crate) fn pose_frames(&self) -> usize {
         // Fields are public: a hand-made Bvh may be inconsistent. Frames past the motion data
-        // and channels past a frame row are left out rather than read out of bounds.
-        let frames = self
-            .motion
+        // are left out rather than read out of bounds.
+        self.motion
             .len()
-            .checked_div(nc)
-            .map_or(self.frame_count, |n| n.min(self.frame_count));
-        let mut t = vec![Vec3::ZERO; frames * nj];
-        let mut r = vec![Quat::IDENTITY; frames * nj];
+            .checked_div(self.channel_count)
+            .map_or(self.frame_count, |n| n.min(self.frame_count))
+    }
+
+    /// Calls `f(frame, joint, translation, rotation)` for every joint of every frame of
+    /// [`local_poses`](Bvh::local_poses), without storing them (importers put each value straight
+    /// into its track). Each joint's frames come in increasing order.
+    ///
+    /// The frames go in blocks of a few thousand values: first the sines and cosines of the
+    /// whole block (one vectorisable pass), then joint after joint over the block's frames, so
+    /// that the branches on a joint's channel kinds go the same way frame after frame.
+    pub(crate) fn for_each_local_pose(
+        &self,
+        mode: PositionMode,
+        mut f: impl FnMut(usize, usize, Vec3, Quat),
+    ) {
+        let nc = self.channel_count;
+        let frames = self.pose_frames();
+        // Channels past a frame row (a hand-made Bvh) are not read.
         let ok: Vec<bool> = self
             .joints
             .iter()
             .map(|j| j.first_channel + j.channels.len() <= nc)
             .collect();
-        let mut sin = vec![0.0; nc];
-        let mut cos = vec![0.0; nc];
-        let k = 0.5 * std::f64::consts::PI / 180.0;
-        for f in 0..frames {
-            let row = &self.motion[f * nc..(f + 1) * nc];
-            // All the half-angle sines and cosines of the frame in one vectorisable loop.
-            for ((s, c), &v) in sin.iter_mut().zip(cos.iter_mut()).zip(row) {
-                (*s, *c) = marey::f64::fastmath::sin_cos(v * k);
-            }
-            let to = &mut t[f * nj..(f + 1) * nj];
-            let ro = &mut r[f * nj..(f + 1) * nj];
+        let block = (4096 / nc.max(1)).clamp(1, frames.max(1));
+        let mut sin = vec![0.0; block * nc];
+        let mut cos = vec![0.0; block * nc];
+        for first in (0..frames).step_by(block) {
+            let count = block.min(frames - first);
+            let rows = &self.motion[first * nc..(first + count) * nc];
+            half_angle_sin_cos(rows, &mut sin, &mut cos);
             for (j, joint) in self.joints.iter().enumerate() {
-                let (tj, rj) = if ok[j] {
-                    joint_local(joint, row, &sin, &cos, mode)
-                } else {
-                    (Vec3::from(joint.offset), Quat::IDENTITY)
-                };
-                to[j] = tj;
-                ro[j] = rj;
+                for b in 0..count {
+                    let at = b * nc..(b + 1) * nc;
+                    let (tj, rj) = if ok[j] {
+                        let (row, s, c) = (&rows[at.clone()], &sin[at.clone()], &cos[at]);
+                        joint_local(joint, row, s, c, mode)
+                    } else {
+                        (Vec3::from(joint.offset), Quat::IDENTITY)
+                    };
+                    f(first + b, j, tj, rj);
+                }
             }
         }
-        (t, r)
     }
 
     /// Local translation and rotation of `joint` at `frame`, read by `mode` (see
@@ -286,12 +309,28 @@ impl Bvh {
         if j.first_channel + j.channels.len() > row.len() {
             return None;
         }
-        let k = 0.5 * std::f64::consts::PI / 180.0;
-        let (sin, cos): (Vec<f64>, Vec<f64>) = row
-            .iter()
-            .map(|&v| marey::f64::fastmath::sin_cos(v * k))
-            .unzip();
+        let (mut sin, mut cos) = (vec![0.0; row.len()], vec![0.0; row.len()]);
+        half_angle_sin_cos(row, &mut sin, &mut cos);
         Some(joint_local(j, row, &sin, &cos, mode))
+    }
+}
+
+/// The sines and cosines of half of each value of `row` taken as degrees, into the first
+/// `row.len()` items of `sin` and `cos` (every value, position channels too, so that the loop is
+/// one straight vectorisable pass): `fastmath::sin_cos`, with its range check made once for the
+/// slice instead of once per value (the results are the same).
+fn half_angle_sin_cos(row: &[f64], sin: &mut [f64], cos: &mut [f64]) {
+    use marey::f64::fastmath::{sin_cos, sin_cos_fast, SIN_COS_FAST_LIMIT};
+    let k = 0.5 * std::f64::consts::PI / 180.0;
+    let values = row.iter().zip(sin.iter_mut().zip(cos.iter_mut()));
+    if row.iter().all(|&v| (v * k).abs() <= SIN_COS_FAST_LIMIT) {
+        for (&v, (s, c)) in values {
+            (*s, *c) = sin_cos_fast(v * k);
+        }
+    } else {
+        for (&v, (s, c)) in values {
+            (*s, *c) = sin_cos(v * k);
+        }
     }
 }
 

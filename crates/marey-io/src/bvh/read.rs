@@ -389,11 +389,6 @@ fn parse_motion(
             i += 1;
             continue;
         }
-        let start = i;
-        while i < n && CLASS[s[i] as usize] == 0 {
-            i += 1;
-        }
-        let tok = &s[start..i];
         let k = motion.len() - before;
         if k >= channel_count {
             return Err(lx.err(
@@ -405,6 +400,20 @@ fn parse_motion(
                 ),
             ));
         }
+        // The common case in one pass: a plain decimal that ends where the token ends (the fast
+        // path's values are finite). Anything else is the whole token through `parse_finite`.
+        if let Some((v, end)) = super::float::parse_prefix(s, i) {
+            if s.get(end).is_none_or(|&b| CLASS[b as usize] != 0) {
+                motion.push(v);
+                i = end;
+                continue;
+            }
+        }
+        let start = i;
+        while i < n && CLASS[s[i] as usize] == 0 {
+            i += 1;
+        }
+        let tok = &s[start..i];
         match parse_finite(tok) {
             Some(v) => motion.push(v),
             None => {
