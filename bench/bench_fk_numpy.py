@@ -1,13 +1,16 @@
 """marey's batch forward kinematics on CMU 01_01.bvh against a vectorised numpy implementation.
 
-Usage:  python bench/bench_fk_numpy.py [--file PATH] [--threads N] [--repeat 7] [--clock wall|cpu]
+Usage:  python bench/bench_fk_numpy.py [--file PATH] [--threads N] [--repeat 15] [--clock wall|cpu]
 
 Issue 3, item 10: Python batch FK over all frames of 01_01.bvh (goal: 30x numpy), loading the
 file into a Scene (goal: under 15 ms) and the world positions of all its joint-frames (goal:
 under 2 ms). The local poses are the clip sampled at every frame time; numpy composes them frame
 by frame in one vectorised pass per joint (quaternion to matrix for all joint-frames at once,
 then ``W[:, j] = W[:, parent] @ L[:, j]``, batched over the frames), float64 like marey's Python
-face. Both answers are compared before timing; the best of ``--repeat`` runs is kept.
+face. Both answers are compared before timing; each operation then runs ``--repeat`` times in a
+row and the best is kept (as timeit does: the allocator reuses the previous result's memory, so
+neither side pays the kernel's page faults for fresh output memory; in a fresh process, or after
+other large allocations, a first call does, for marey's 13 MB of matrices 3 to 8 ms on this VM).
 ``--threads`` sets RAYON_NUM_THREADS for marey before it is imported, and numpy's
 OPENBLAS_NUM_THREADS (numpy's batched matmul here is single-threaded anyway, but idle BLAS
 threads spin and count as CPU time). Needs ../shared/data (or ``--file``).
@@ -66,7 +69,7 @@ def main() -> None:
     ap = argparse.ArgumentParser(description=__doc__.split("\n")[0])
     ap.add_argument("--file", default=DEFAULT)
     ap.add_argument("--threads", type=int, default=1)
-    ap.add_argument("--repeat", type=int, default=7)
+    ap.add_argument("--repeat", type=int, default=15)
     ap.add_argument(
         "--clock",
         choices=["wall", "cpu"],
