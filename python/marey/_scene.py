@@ -85,6 +85,20 @@ def _frozen(a: np.ndarray) -> np.ndarray:
     return a
 
 
+def _out(out: Any, shape: tuple[int, ...], what: str) -> np.ndarray:
+    """A fresh float64 array of ``shape``, or the caller's ``out`` once checked: an ndarray of
+    exactly that shape, float64, C-contiguous and writeable (it is written in place)."""
+    if out is None:
+        return np.empty(shape)
+    if not isinstance(out, np.ndarray):
+        raise TypeError(f"Expected `{what}` to be a numpy array, got {type(out).__name__}.")
+    if out.shape != shape or out.dtype != np.float64:
+        raise ValueError(f"Expected `{what}` to be a float64 array of shape {shape}, got {out.dtype} {out.shape}.")
+    if not out.flags.c_contiguous or not out.flags.writeable:
+        raise ValueError(f"Expected `{what}` to be C-contiguous and writeable.")
+    return out
+
+
 def _index(i: Any, n: int, what: str) -> int:
     if isinstance(i, (bool, np.bool_)) or not isinstance(i, (int, np.integer)):
         raise TypeError(f"Expected `{what}` to be an int or a str, got {type(i).__name__}.")
@@ -234,33 +248,31 @@ class Skeleton:
                 raise ValueError(f"Expected `scales` to have shape {lead + (j, 3)}, got {s.shape}.")
         return t.reshape(-1, 3), r.reshape(-1, 4), s.reshape(-1, 3), lead
 
-    def _world(self, source: Any, times: Any, root: Any, matrices: bool, positions: bool) -> tuple[Any, Any]:
+    def _world(
+        self, source: Any, times: Any, root: Any, out_m: Any, out_p: Any, matrices: bool, positions: bool
+    ) -> tuple[Any, Any]:
         j = self.num_joints
         if isinstance(source, Clip):
             if times is None:
                 raise TypeError("Expected `times` with a Clip.")
             t = _times(times)
             lead = t.shape
-            roots = _roots(root, lead)
-            n = t.size * j
-            om = np.empty((n, 16)) if matrices else None
-            op = np.empty((n, 3)) if positions else None
-            source._core.world(self._core, t.reshape(-1), roots, om, op)
         else:
             if times is not None:
                 raise TypeError("`times` is only taken with a Clip, not with a pose.")
             tr, ro, sc, lead = self._local(source)
-            roots = _roots(root, lead)
-            n = tr.shape[0]
-            om = np.empty((n, 16)) if matrices else None
-            op = np.empty((n, 3)) if positions else None
+        roots = _roots(root, lead)
+        m = _out(out_m, lead + (j, 4, 4), "out") if matrices else None
+        p = _out(out_p, lead + (j, 3), "out") if positions else None
+        om = None if m is None else m.reshape(-1, 16)
+        op = None if p is None else p.reshape(-1, 3)
+        if isinstance(source, Clip):
+            source._core.world(self._core, t.reshape(-1), roots, om, op)
+        else:
             self._core.world(tr, ro, sc, roots, om, op)
-        return (
-            None if om is None else om.reshape(lead + (j, 4, 4)),
-            None if op is None else op.reshape(lead + (j, 3)),
-        )
+        return m, p
 
-    def world_matrices(self, source: Any, times: Any = None, *, root: Any = None) -> np.ndarray:
+    def world_matrices(self, source: Any, times: Any = None, *, root: Any = None, out: Any = None) -> np.ndarray:
         """World matrices ``(..., J, 4, 4)``.
 
         Parameters
@@ -273,16 +285,20 @@ class Skeleton:
             Clip times in seconds, any shape (the result's leading shape); only with a clip.
         root : array_like, shape (4, 4) or (..., 4, 4), optional
             A transform placed above every root joint: one for all frames, or one per frame.
+        out : ndarray, shape (..., J, 4, 4), optional
+            Where to write the result (float64, C-contiguous), and the array returned: reusing
+            one over many calls saves allocating, and the kernel's page faults on fresh memory.
         """
-        return self._world(source, times, root, True, False)[0]
+        return self._world(source, times, root, out, None, True, False)[0]
 
-    def world_positions(self, source: Any, times: Any = None, *, root: Any = None) -> np.ndarray:
-        """World positions ``(..., J, 3)`` (the translation column of :meth:`world_matrices`)."""
-        return self._world(source, times, root, False, True)[1]
+    def world_positions(self, source: Any, times: Any = None, *, root: Any = None, out: Any = None) -> np.ndarray:
+        """World positions ``(..., J, 3)`` (the translation column of :meth:`world_matrices`);
+        ``out`` as there, of shape ``(..., J, 3)``."""
+        return self._world(source, times, root, None, out, False, True)[1]
 
     def world(self, source: Any, times: Any = None, *, root: Any = None) -> tuple[np.ndarray, np.ndarray]:
         """``(world_matrices, world_positions)`` in one pass."""
-        m, p = self._world(source, times, root, True, True)
+        m, p = self._world(source, times, root, None, None, True, True)
         return m, p
 
 
@@ -368,13 +384,13 @@ class Clip:
         lead = t.shape
         return Pose(ot.reshape(lead + (j, 3)), orr.reshape(lead + (j, 4)), os_.reshape(lead + (j, 3)))
 
-    def world_matrices(self, times: Any, *, root: Any = None) -> np.ndarray:
-        """``self.skeleton.world_matrices(self, times, root=root)``."""
-        return self._skeleton.world_matrices(self, times, root=root)
+    def world_matrices(self, times: Any, *, root: Any = None, out: Any = None) -> np.ndarray:
+        """``self.skeleton.world_matrices(self, times, root=root, out=out)``."""
+        return self._skeleton.world_matrices(self, times, root=root, out=out)
 
-    def world_positions(self, times: Any, *, root: Any = None) -> np.ndarray:
-        """``self.skeleton.world_positions(self, times, root=root)``."""
-        return self._skeleton.world_positions(self, times, root=root)
+    def world_positions(self, times: Any, *, root: Any = None, out: Any = None) -> np.ndarray:
+        """``self.skeleton.world_positions(self, times, root=root, out=out)``."""
+        return self._skeleton.world_positions(self, times, root=root, out=out)
 
 
 class Skin:

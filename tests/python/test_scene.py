@@ -243,6 +243,36 @@ def test_many_frames_any_order(cmu: marey.Scene) -> None:
         np.testing.assert_array_equal(a, b[1234])
 
 
+def test_world_into_out(fox: marey.Scene) -> None:
+    """``out=`` is written in place and returned, with the values of a fresh result, for poses
+    and for clips; a wrong shape, dtype or layout is refused before anything is written."""
+    sk, walk = fox.skeleton, fox.clips["Walk"]
+    j = sk.num_joints
+    times = np.array([[0.1, 0.2, 0.3], [0.4, 0.5, 0.6]])
+    pose = walk.sample(times)
+    om, op = np.full((2, 3, j, 4, 4), np.nan), np.full((2, 3, j, 3), np.nan)
+    assert sk.world_matrices(walk, times, out=om) is om
+    np.testing.assert_array_equal(om, sk.world_matrices(walk, times))
+    assert walk.world_positions(times, out=op) is op
+    np.testing.assert_array_equal(op, sk.world_positions(walk, times))
+    om[:] = np.nan
+    assert walk.world_matrices(times, out=om) is om and sk.world_positions(pose, out=op) is op
+    np.testing.assert_array_equal(om, sk.world_matrices(pose))
+    np.testing.assert_array_equal(op, om[..., :3, 3])
+    for bad, err in [
+        (np.empty((3, 2, j, 4, 4)), ValueError),
+        (np.empty((2, 3, j, 4, 4), dtype=np.float32), ValueError),
+        (np.empty((2, 3, j, 4, 8))[..., :4], ValueError),
+        ([[0.0]], TypeError),
+    ]:
+        with pytest.raises(err, match="out"):
+            sk.world_matrices(walk, times, out=bad)
+    frozen = np.empty((2, 3, j, 3))
+    frozen.flags.writeable = False
+    with pytest.raises(ValueError, match="writeable"):
+        sk.world_positions(pose, out=frozen)
+
+
 def test_large_matrix_output_any_alignment(cmu: marey.Scene) -> None:
     """Batches of matrices over 4 MiB are stored past the caches, in whole 32-byte rows or in
     halves depending on the output's alignment: every alignment numpy can give (8, 16, 32 bytes)
