@@ -86,10 +86,15 @@ def _frozen(a: np.ndarray) -> np.ndarray:
 
 
 def _out(out: Any, shape: tuple[int, ...], what: str) -> np.ndarray:
-    """A fresh float64 array of ``shape``, or the caller's ``out`` once checked: an ndarray of
+    """A fresh float64 array of ``shape`` (32-byte aligned), or the caller's ``out`` once checked: an ndarray of
     exactly that shape, float64, C-contiguous and writeable (it is written in place)."""
     if out is None:
-        return np.empty(shape)
+        # 32-byte aligned, so that large batches can be stored past the caches (numpy's large
+        # arrays start 16 bytes into a page).
+        n = int(np.prod(shape, dtype=np.int64))
+        buf = np.empty(n + 4)
+        start = (-buf.ctypes.data // 8) % 4
+        return buf[start : start + n].reshape(shape)
     if not isinstance(out, np.ndarray):
         raise TypeError(f"Expected `{what}` to be a numpy array, got {type(out).__name__}.")
     if out.shape != shape or out.dtype != np.float64:

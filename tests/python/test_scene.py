@@ -274,9 +274,9 @@ def test_world_into_out(fox: marey.Scene) -> None:
 
 
 def test_large_matrix_output_any_alignment(cmu: marey.Scene) -> None:
-    """Batches of matrices over 4 MiB are stored past the caches, in whole 32-byte rows or in
-    halves depending on the output's alignment: every alignment numpy can give (8, 16, 32 bytes)
-    gets exactly the numbers of small batches, which are stored the ordinary way."""
+    """Batches of matrices over 4 MiB are stored past the caches when the output is 32-byte
+    aligned (as marey allocates it), the ordinary way otherwise: every alignment numpy can give
+    (8, 16, 32 bytes) gets exactly the numbers of small batches."""
     sk, clip = cmu.skeleton, cmu.clips[0]
     j = sk.num_joints
     times = np.arange(1200) * 0.01  # 1200 x 38 matrices: 5.6 MB
@@ -292,6 +292,9 @@ def test_large_matrix_output_any_alignment(cmu: marey.Scene) -> None:
         np.testing.assert_array_equal(out.reshape(-1, j, 4, 4), small)
         clip._core.world(sk._core, times, np.eye(4).reshape(1, 16), out, None)
         np.testing.assert_array_equal(out.reshape(-1, j, 4, 4), small)
+    fresh = sk.world_matrices(clip, times)
+    assert fresh.ctypes.data % 32 == 0 and fresh.flags.c_contiguous and fresh.shape == (times.size, j, 4, 4)
+    np.testing.assert_array_equal(fresh, small)
 
 
 def read_walk_csv() -> tuple[list[str], np.ndarray]:

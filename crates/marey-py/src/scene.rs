@@ -131,25 +131,17 @@ fn matrices_to_rows(models: &[Mat4], out: &mut [[f64; 16]], stream: bool) {
 #[target_feature(enable = "avx")]
 unsafe fn matrices_to_rows_avx(models: &[Mat4], out: &mut [[f64; 16]], stream: bool) {
     use std::arch::x86_64::{
-        __m256d, _mm256_castpd256_pd128, _mm256_extractf128_pd, _mm256_loadu2_m128d,
-        _mm256_storeu_pd, _mm256_stream_pd, _mm256_unpackhi_pd, _mm256_unpacklo_pd, _mm_sfence,
-        _mm_stream_pd,
+        __m256d, _mm256_loadu2_m128d, _mm256_storeu_pd, _mm256_stream_pd, _mm256_unpackhi_pd,
+        _mm256_unpacklo_pd, _mm_sfence,
     };
-    // Every row starts 32 bytes after the one before, so one check covers them all. numpy's
-    // large arrays usually start 16 bytes into a page: rows are then streamed in halves.
-    let at = out.as_ptr() as usize;
-    let (whole, halves) = (
-        stream && at.is_multiple_of(32),
-        stream && at.is_multiple_of(16),
-    );
-    // SAFETY: `p` is valid for 4 numbers, and aligned as each kind of non-temporal store needs
-    // (checked above).
+    // Every row starts 32 bytes after the one before, so one check covers them all (the Python
+    // layer allocates its outputs 32-byte aligned; a caller's `out=` may not be). No 16-byte
+    // variant: std's `_mm_stream_pd` is the legacy SSE encoding, slow amid AVX code on Intel.
+    let stream = stream && (out.as_ptr() as usize).is_multiple_of(32);
+    // SAFETY: `p` is valid for 4 numbers, and 32-byte aligned when streaming (checked above).
     let store = |p: *mut f64, v: __m256d| unsafe {
-        if whole {
+        if stream {
             _mm256_stream_pd(p, v)
-        } else if halves {
-            _mm_stream_pd(p, _mm256_castpd256_pd128(v));
-            _mm_stream_pd(p.add(2), _mm256_extractf128_pd(v, 1));
         } else {
             _mm256_storeu_pd(p, v)
         }
@@ -171,7 +163,7 @@ unsafe fn matrices_to_rows_avx(models: &[Mat4], out: &mut [[f64; 16]], stream: b
             }
         }
     }
-    if halves {
+    if stream {
         // Non-temporal stores are weakly ordered: make them visible before returning.
         _mm_sfence();
     }
