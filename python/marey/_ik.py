@@ -309,7 +309,7 @@ def solve_ik(
         Weights of the two errors (a rotation error of 1 radian weighs as a position error of one
         chain length).
     max_iterations, tolerance, rotation_tolerance, damping, restarts :
-        Iterations per attempt (100); position tolerance as a fraction of the chain's length
+        Iterations per attempt (400); position tolerance as a fraction of the chain's length
         (1e-4); rotation tolerance in radians (1e-4); initial damping of ``"jacobian-dls"`` as a
         fraction of the chain's length (0.05); restarts from pseudo-random poses within the
         limits when a target is missed (8). None takes the engine's default (in parentheses).

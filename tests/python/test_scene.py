@@ -260,13 +260,14 @@ def test_world_into_out(fox: marey.Scene) -> None:
     np.testing.assert_array_equal(om, sk.world_matrices(pose))
     np.testing.assert_array_equal(op, om[..., :3, 3])
     for bad, err in [
-        (np.empty((3, 2, j, 4, 4)), ValueError),
-        (np.empty((2, 3, j, 4, 4), dtype=np.float32), ValueError),
-        (np.empty((2, 3, j, 4, 8))[..., :4], ValueError),
-        ([[0.0]], TypeError),
+        (np.full((3, 2, j, 4, 4), np.nan), ValueError),
+        (np.full((2, 3, j, 4, 4), np.nan, dtype=np.float32), ValueError),
+        (np.full((2, 3, j, 4, 8), np.nan)[..., :4], ValueError),
+        ([[np.nan]], TypeError),
     ]:
         with pytest.raises(err, match="out"):
             sk.world_matrices(walk, times, out=bad)
+        assert np.isnan(bad).all()
     frozen = np.empty((2, 3, j, 3))
     frozen.flags.writeable = False
     with pytest.raises(ValueError, match="writeable"):

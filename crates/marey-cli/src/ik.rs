@@ -21,7 +21,9 @@ use marey::f64::ik::{
 use marey::f64::{Mat4, Quat, Vec3};
 
 use crate::sample::{pose_at, pose_json, pose_table, PoseView};
-use crate::{check_extension, io_error, load, pick_clip, pick_joint, user_error, Format};
+use crate::{
+    check_extension, check_time, io_error, load, pick_clip, pick_joint, user_error, Format,
+};
 
 /// The solvers of `marey ik --solver`.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
@@ -95,13 +97,14 @@ pub struct Problem {
 }
 
 impl Problem {
-    /// The problem of `--chain ROOT TIP --solver S` on this skeleton and pose.
+    /// The problem of `--chain ROOT TIP --solver S` on this skeleton and pose (`world`: its
+    /// world matrices).
     fn new(
         sk: &Skeleton,
         root: usize,
         tip: usize,
         solver: IkSolver,
-        local: &[Transform],
+        world: &[Mat4],
     ) -> marey::Result<Problem> {
         let full = Chain::new(sk, root, tip)?;
         if solver != IkSolver::Aim {
@@ -111,8 +114,6 @@ impl Problem {
                 forward: Vec3::X,
             });
         }
-        let mut world = vec![Mat4::IDENTITY; sk.num_joints()];
-        local_to_model(sk, local, Mat4::IDENTITY, &mut world)?;
         let forward = if root == tip {
             Vec3::X
         } else {
@@ -135,12 +136,13 @@ impl Problem {
     }
 }
 
-/// Solves the problem in `local` (in place) for `target`.
+/// Solves the problem in `local` (in place, `world` its world matrices) for `target`.
 fn solve_pose(
     sk: &Skeleton,
     problem: &Problem,
     target: Vec3,
     local: &mut [Transform],
+    world: &[Mat4],
     ws: &mut Workspace,
     out: &mut [Quat],
 ) -> marey::Result<Solved> {
@@ -153,8 +155,6 @@ fn solve_pose(
             };
             let r = job.solve(sk, chain, local, Mat4::IDENTITY, ws, out)?;
             let j = chain.root();
-            let mut world = vec![Mat4::IDENTITY; sk.num_joints()];
-            local_to_model(sk, local, Mat4::IDENTITY, &mut world)?;
             let parent = sk.parent(j).map_or(Mat4::IDENTITY, |p| world[p]);
             let w = parent
                 * Transform {
@@ -206,12 +206,7 @@ fn solve_pose(
 /// Runs `marey ik`.
 pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
     let path = args.file;
-    if !args.time.is_finite() {
-        return Err(user_error(
-            path,
-            format!("--time {}: expected a finite number of seconds", args.time),
-        ));
-    }
+    check_time(path, args.time)?;
     if let Some(bad) = args.target.iter().find(|x| !x.is_finite()) {
         return Err(user_error(
             path,
@@ -224,8 +219,8 @@ pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
     let root = pick_joint(&scene, path, &args.chain[0])?;
     let tip = pick_joint(&scene, path, &args.chain[1])?;
     let sk = &scene.skeleton;
-    let (mut local, _) = pose_at(&scene, path, clip, args.time)?;
-    let problem = Problem::new(sk, root, tip, args.solver, &local).map_err(|e| {
+    let (mut local, world) = pose_at(&scene, path, clip, args.time)?;
+    let problem = Problem::new(sk, root, tip, args.solver, &world).map_err(|e| {
         let why = match e {
             marey::Error::Degenerate { detail, .. } => detail,
             _ => "the tip does not descend from the root".to_string(),
@@ -249,7 +244,7 @@ pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
     }
     let mut ws = Workspace::default();
     let mut rot = vec![Quat::IDENTITY; chain.len()];
-    let solved = solve_pose(sk, &problem, target, &mut local, &mut ws, &mut rot)
+    let solved = solve_pose(sk, &problem, target, &mut local, &world, &mut ws, &mut rot)
         .map_err(|e| user_error(path, format!("solving: {e}")))?;
     let mut world = vec![Mat4::IDENTITY; sk.num_joints()];
     local_to_model(sk, &local, Mat4::IDENTITY, &mut world)
@@ -338,14 +333,14 @@ fn bake(
     };
     let goal = BakeGoal::Plant {
         start: source.start(),
-        end: source.duration().max(source.start()),
+        end: source.duration(),
         position: Some(target),
     };
     let baked = ik::bake(&scene.skeleton, source, &problem.chain, &goal, &options)
         .map_err(|e| user_error(path, format!("--bake: {e}")))?;
     let mut raw = baked.clip;
     raw.name = source.name().to_string();
-    let (clip, _) = Clip::from_raw(&raw, &scene.skeleton)
+    let (clip, _) = Clip::from_raw_owned(raw, &scene.skeleton)
         .map_err(|e| user_error(path, format!("--bake: the baked clip: {e}")))?;
     scene.clips[c] = clip;
     let options = marey_io::SaveOptions {

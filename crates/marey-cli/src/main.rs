@@ -28,7 +28,7 @@ use clap::{Parser, Subcommand, ValueEnum};
 mod convert;
 mod demo;
 mod fk;
-mod ik; // ikface
+mod ik;
 mod inspect;
 mod sample;
 mod skin;
@@ -41,7 +41,7 @@ struct Cli {
     command: Command,
 }
 
-/// How `sample` prints its result.
+/// How `sample`, `ik` and `skin` print their results.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
 pub enum Format {
     /// One JSON object (the stable, scriptable form).
@@ -170,6 +170,18 @@ enum Command {
 /// A user error naming the file: `<file>: <problem>`.
 pub fn user_error(path: &Path, problem: impl std::fmt::Display) -> anyhow::Error {
     anyhow!("{}: {problem}", path.display())
+}
+
+/// `--time` must be a finite number of seconds.
+pub fn check_time(path: &Path, time: f64) -> anyhow::Result<()> {
+    if time.is_finite() {
+        Ok(())
+    } else {
+        Err(user_error(
+            path,
+            format!("--time {time}: expected a finite number of seconds"),
+        ))
+    }
 }
 
 /// A marey-io error as a one-line message (its text already names the file and place).

@@ -14,7 +14,7 @@ use anyhow::Result;
 use marey::f64::anim::{local_to_model, Transform};
 use marey::f64::Mat4;
 
-use crate::{display_name, load, pick_clip, pick_joint, user_error, Format};
+use crate::{check_time, display_name, load, pick_clip, pick_joint, user_error, Format};
 
 /// Local poses and world matrices (runtime order) of `scene` at `time` in clip `clip` (the rest
 /// pose for `None`).
@@ -156,12 +156,7 @@ pub fn run(
     joints: &[String],
     out: &mut impl Write,
 ) -> Result<()> {
-    if !time.is_finite() {
-        return Err(user_error(
-            path,
-            format!("--time {time}: expected a finite number of seconds"),
-        ));
-    }
+    check_time(path, time)?;
     let scene = load(path)?;
     let clip = pick_clip(&scene, path, clip)?;
     let sk = &scene.skeleton;

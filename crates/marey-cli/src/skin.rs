@@ -15,7 +15,7 @@ use std::path::Path;
 use anyhow::Result;
 use marey::f64::Vec3;
 
-use crate::{check_extension, load, pick_clip, user_error, Format};
+use crate::{check_extension, check_time, load, pick_clip, user_error, Format};
 
 /// One deformed primitive.
 pub struct Posed {
@@ -188,7 +188,6 @@ fn table(posed: &[Posed], out: &mut impl Write) -> Result<()> {
 }
 
 /// Runs `marey skin`.
-#[allow(clippy::too_many_arguments)]
 pub fn run(
     path: &Path,
     clip: Option<&str>,
@@ -198,12 +197,7 @@ pub fn run(
     dest: Option<&Path>,
     out: &mut impl Write,
 ) -> Result<()> {
-    if !time.is_finite() {
-        return Err(user_error(
-            path,
-            format!("--time {time}: expected a finite number of seconds"),
-        ));
-    }
+    check_time(path, time)?;
     let method = marey_io::method_from_name(method).map_err(|m| user_error(path, m))?;
     let ext = match dest {
         Some(d) => Some(check_extension(d, &["obj", "ply", "glb"])?),

@@ -3,27 +3,7 @@
 
 mod common;
 
-use common::{data, marey, tmpdir};
-
-/// Runs `marey args`, asserting exit status 1, empty stdout and a single stderr line that
-/// starts with "marey: " and contains every `want`. Returns the line.
-fn fails(args: &[&str], want: &[&str]) -> String {
-    let out = marey(args);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
-    assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
-    let lines: Vec<&str> = err.lines().collect();
-    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err:?}");
-    let line = lines[0];
-    assert!(line.starts_with("marey: "), "{line}");
-    for w in want {
-        assert!(line.contains(w), "{args:?}: {w:?} not in {line:?}");
-    }
-    for bad in ["panicked", "backtrace", "RUST_BACKTRACE", "internal error"] {
-        assert!(!line.contains(bad), "{line}");
-    }
-    line.to_string()
-}
+use common::{data, fails, marey, tmpdir};
 
 #[test]
 fn missing_file() {

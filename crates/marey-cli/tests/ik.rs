@@ -6,7 +6,7 @@
 
 mod common;
 
-use common::{arr, data, marey, mul, ok, read_npy, tmpdir, trs};
+use common::{arr, data, fails, mul, ok, read_npy, tmpdir, trs};
 use serde_json::Value;
 
 const FOX: &str = "khronos-sample-models/via-bevy/Fox.glb";
@@ -409,12 +409,6 @@ fn user_errors_exit_1_with_one_line() {
     for (extra, want) in cases {
         let mut args = vec!["ik", fox];
         args.extend_from_slice(extra);
-        let out = marey(&args);
-        let err = String::from_utf8_lossy(&out.stderr);
-        assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
-        assert_eq!(err.trim_end().lines().count(), 1, "{err}");
-        assert!(err.starts_with("marey: "), "{err}");
-        assert!(err.contains(want), "{args:?}: {err}");
-        assert!(out.stdout.is_empty());
+        fails(&args, &[want]);
     }
 }

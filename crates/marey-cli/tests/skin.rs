@@ -3,7 +3,7 @@
 
 mod common;
 
-use common::{data, marey, ok, tmpdir};
+use common::{data, fails, ok, tmpdir};
 use serde_json::Value;
 
 const FOX: &str = "khronos-sample-models/via-bevy/Fox.glb";
@@ -206,19 +206,6 @@ fn obj_and_ply_are_written_and_read_back() {
     let size = want.iter().flatten().fold(0.0f64, |a, x| a.max(x.abs()));
     assert!(max_diff(&p.positions, &want) <= 1e-7 * size);
     assert!(back.skins.is_empty() && back.clips.is_empty());
-}
-
-/// Exit 1, one line naming the file and the problem, nothing on stdout, nothing written.
-fn fails(args: &[&str], want: &[&str]) {
-    let out = marey(args);
-    let err = String::from_utf8_lossy(&out.stderr).into_owned();
-    assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
-    assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
-    assert_eq!(err.lines().count(), 1, "{err:?}");
-    assert!(err.starts_with("marey: "), "{err}");
-    for w in want {
-        assert!(err.contains(w), "{args:?}: {w:?} not in {err:?}");
-    }
 }
 
 #[test]

@@ -18,7 +18,7 @@ use std::hint::black_box;
 use std::path::{Path, PathBuf};
 use std::time::Duration;
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, Criterion, Throughput};
 use marey::f32::anim as a32;
 use marey::f64::anim as a64;
 
@@ -27,6 +27,8 @@ fn data() -> Option<PathBuf> {
     d.is_dir().then_some(d)
 }
 
+#[path = "../../marey/benches/common/runtime.rs"]
+mod runtime;
 #[path = "../../marey/benches/common/timing.rs"]
 mod timing;
 use timing::timed;
@@ -45,41 +47,29 @@ fn to_f32(sk: &a64::Skeleton, clip: &a64::Clip) -> (a32::Skeleton, a32::Clip) {
         );
     }
     let sk32 = a32::Skeleton::from_raw(&raw).unwrap().0;
-    let times = |t: &[f64]| t.iter().map(|&x| x as f32).collect::<Vec<_>>();
     let mut rc = a32::RawClip {
         name: clip.name().to_string(),
         ..a32::RawClip::default()
     };
-    let interp = |i: a64::Interpolation| match i {
-        a64::Interpolation::Step => a32::Interpolation::Step,
-        a64::Interpolation::Linear => a32::Interpolation::Linear,
-        a64::Interpolation::CubicSpline => a32::Interpolation::CubicSpline,
-    };
+    fn track<T: Copy, U>(j: usize, t: &a64::Track<T>, f: impl Fn(T) -> U) -> a32::RawTrack<U> {
+        a32::RawTrack {
+            joint: j,
+            interpolation: match t.interpolation() {
+                a64::Interpolation::Step => a32::Interpolation::Step,
+                a64::Interpolation::Linear => a32::Interpolation::Linear,
+                a64::Interpolation::CubicSpline => a32::Interpolation::CubicSpline,
+            },
+            times: t.times().iter().map(|&x| x as f32).collect(),
+            values: t.values().iter().map(|&v| f(v)).collect(),
+        }
+    }
     for j in 0..sk.num_joints() {
-        if let Some(t) = clip.translation(j) {
-            rc.translations.push(a32::RawTrack {
-                joint: j,
-                interpolation: interp(t.interpolation()),
-                times: times(t.times()),
-                values: t.values().iter().map(|v| v.as_vec3()).collect(),
-            });
-        }
-        if let Some(t) = clip.rotation(j) {
-            rc.rotations.push(a32::RawTrack {
-                joint: j,
-                interpolation: interp(t.interpolation()),
-                times: times(t.times()),
-                values: t.values().iter().map(|v| v.as_quat()).collect(),
-            });
-        }
-        if let Some(t) = clip.scale(j) {
-            rc.scales.push(a32::RawTrack {
-                joint: j,
-                interpolation: interp(t.interpolation()),
-                times: times(t.times()),
-                values: t.values().iter().map(|v| v.as_vec3()).collect(),
-            });
-        }
+        rc.translations
+            .extend(clip.translation(j).map(|t| track(j, t, |v| v.as_vec3())));
+        rc.rotations
+            .extend(clip.rotation(j).map(|t| track(j, t, |v| v.as_quat())));
+        rc.scales
+            .extend(clip.scale(j).map(|t| track(j, t, |v| v.as_vec3())));
     }
     let clip32 = a32::Clip::from_raw(&rc, &sk32).unwrap().0;
     (sk32, clip32)
@@ -129,69 +119,7 @@ fn runtime(c: &mut Criterion) {
             clip.duration(),
             ozz.map_or("-".to_string(), |x| x.to_string())
         );
-        let mut pose = vec![a32::Transform::IDENTITY; j];
-        let mut models = vec![marey::f32::Mat4::IDENTITY; j];
-        let mut cursor = a32::SamplingCursor::new(&clip);
-        let play = a32::Playback {
-            speed: 1.0,
-            looping: a32::Looping::Repeat,
-        };
-        let duration = clip.duration();
-        let step = 1.0 / 60.0;
-        g.throughput(Throughput::Elements(j as u64));
-        let mut frame = 0u32;
-        g.bench_function(
-            BenchmarkId::new("sample_forward+local_to_model", &id),
-            |b| {
-                b.iter_custom(|iters| {
-                    timed(iters, || {
-                        frame = frame.wrapping_add(1);
-                        let t = play.clip_time(frame as f32 * step, duration);
-                        clip.sample_forward(t, &mut cursor, sk.rest_pose(), &mut pose)
-                            .unwrap();
-                        a32::local_to_model(&sk, &pose, marey::f32::Mat4::IDENTITY, &mut models)
-                            .unwrap();
-                        black_box(&models);
-                    })
-                })
-            },
-        );
-        g.bench_function(BenchmarkId::new("sample_forward", &id), |b| {
-            b.iter_custom(|iters| {
-                timed(iters, || {
-                    frame = frame.wrapping_add(1);
-                    let t = play.clip_time(frame as f32 * step, duration);
-                    clip.sample_forward(t, &mut cursor, sk.rest_pose(), &mut pose)
-                        .unwrap();
-                    black_box(&pose);
-                })
-            })
-        });
-        let mut x = 0.123f32;
-        g.bench_function(BenchmarkId::new("sample_random", &id), |b| {
-            b.iter_custom(|iters| {
-                timed(iters, || {
-                    x = (x + 0.618_034) % 1.0;
-                    clip.sample(x * duration, sk.rest_pose(), &mut pose)
-                        .unwrap();
-                    black_box(&pose);
-                })
-            })
-        });
-        g.bench_function(BenchmarkId::new("local_to_model", &id), |b| {
-            b.iter_custom(|iters| {
-                timed(iters, || {
-                    a32::local_to_model(
-                        &sk,
-                        black_box(&pose),
-                        marey::f32::Mat4::IDENTITY,
-                        &mut models,
-                    )
-                    .unwrap();
-                    black_box(&models);
-                })
-            })
-        });
+        runtime::per_frame(&mut g, &id, &sk, &clip);
     }
     g.finish();
 }

@@ -8,24 +8,6 @@ use marey::f64::anim::Transform;
 use marey::f64::{Mat4, Quat, Vec3};
 use serde_json::json;
 
-fn b64(bytes: &[u8]) -> String {
-    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-    let mut s = String::new();
-    for c in bytes.chunks(3) {
-        let n = (u32::from(c[0]) << 16)
-            | (u32::from(*c.get(1).unwrap_or(&0)) << 8)
-            | u32::from(*c.get(2).unwrap_or(&0));
-        for i in 0..4 {
-            s.push(if i <= c.len() {
-                A[((n >> (18 - 6 * i)) & 63) as usize] as char
-            } else {
-                '='
-            });
-        }
-    }
-    s
-}
-
 struct Bin(Vec<u8>);
 impl Bin {
     fn f32s(&mut self, v: &[f32]) -> (usize, usize) {
@@ -80,7 +62,7 @@ fn document() -> (serde_json::Value, Vec<u8>) {
         ],
         "skins": [{"joints": [0, 1], "inverseBindMatrices": 8}, {"joints": [1]}],
         "buffers": [
-            {"byteLength": b.0.len(), "uri": format!("data:application/octet-stream;base64,{}", b64(&b.0))},
+            {"byteLength": b.0.len(), "uri": format!("data:application/octet-stream;base64,{}", common::b64(&b.0))},
             {"byteLength": ext.0.len(), "uri": "ext%20data.bin"}
         ],
         "bufferViews": [bv(0, times), bv(0, rot_i16), bv(0, rot_i8), bv(0, rot_u8), bv(0, base), bv(1, idx), bv(1, vals), bv(0, ibm)],

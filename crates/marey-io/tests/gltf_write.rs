@@ -3,51 +3,13 @@
 //! when `node` and tests/validator/node_modules exist (`npm ci` in tests/validator).
 mod common;
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
 use marey::f64::anim::{local_to_model, Clip, Skeleton, Transform};
 use marey::f64::Mat4;
 use marey_io::{GltfWriteOptions, SaveOptions, Scene};
 
-fn validator() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validator");
-    let ok = dir.join("node_modules/gltf-validator").is_dir()
-        && Command::new("node")
-            .arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success());
-    if ok {
-        Some(dir.join("validate.js"))
-    } else {
-        eprintln!(
-            "skipped the glTF-Validator: needs node and `npm ci` in {}",
-            dir.display()
-        );
-        None
-    }
-}
-
-/// Runs the validator; panics with its report when it finds errors.
-fn validate(script: &Path, file: &Path) {
-    let out = Command::new("node").arg(script).arg(file).output().unwrap();
-    let report = String::from_utf8_lossy(&out.stdout);
-    let v: serde_json::Value = serde_json::from_str(&report).unwrap_or_else(|e| {
-        panic!(
-            "{}: no report ({e}): {}",
-            file.display(),
-            String::from_utf8_lossy(&out.stderr)
-        )
-    });
-    let errors = v["issues"]["numErrors"].as_u64().unwrap();
-    assert_eq!(
-        errors,
-        0,
-        "{}: {}",
-        file.display(),
-        serde_json::to_string_pretty(&v["issues"]).unwrap()
-    );
-}
+use common::{validate, validator};
 
 fn world(skeleton: &Skeleton, clip: &Clip, t: f64) -> Vec<Mat4> {
     let n = skeleton.num_joints();

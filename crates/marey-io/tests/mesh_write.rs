@@ -4,30 +4,13 @@
 //! when `node` and tests/validator/node_modules exist, and every invalid input refused.
 mod common;
 
-use std::path::{Path, PathBuf};
-use std::process::Command;
+use std::path::Path;
 
 use marey::f64::deform::Method;
 use marey::f64::Vec3;
 use marey_io::{static_meshes_to_glb, StaticMesh};
 
-fn validator() -> Option<PathBuf> {
-    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validator");
-    let ok = dir.join("node_modules/gltf-validator").is_dir()
-        && Command::new("node")
-            .arg("--version")
-            .output()
-            .is_ok_and(|o| o.status.success());
-    if ok {
-        Some(dir.join("validate.js"))
-    } else {
-        eprintln!(
-            "skipped the glTF-Validator: needs node and `npm ci` in {}",
-            dir.display()
-        );
-        None
-    }
-}
+use common::{validate, validator};
 
 #[test]
 fn posed_surfaces_round_trip_and_validate() {
@@ -96,10 +79,8 @@ fn posed_surfaces_round_trip_and_validate() {
             assert_eq!(q.normals.len(), n.len());
         }
         if let Some(v) = validator() {
-            let o = Command::new("node").arg(&v).arg(&out).output().unwrap();
-            let r: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-            assert_eq!(r["issues"]["numErrors"], 0, "{}", r["issues"]);
-            assert_eq!(r["issues"]["numWarnings"], 0, "{}", r["issues"]);
+            let issues = validate(&v, &out);
+            assert_eq!(issues["numWarnings"], 0, "{issues}");
         }
     }
 }

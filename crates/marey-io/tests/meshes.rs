@@ -298,24 +298,7 @@ impl Doc {
         self.add(b, 5123, ty, v.len() / n, false)
     }
     fn finish(self, mut doc: Value) -> Value {
-        let b64 = {
-            const A: &[u8; 64] =
-                b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
-            let mut s = String::new();
-            for c in self.bin.chunks(3) {
-                let n = (u32::from(c[0]) << 16)
-                    | (u32::from(*c.get(1).unwrap_or(&0)) << 8)
-                    | u32::from(*c.get(2).unwrap_or(&0));
-                for i in 0..4 {
-                    s.push(if i <= c.len() {
-                        A[((n >> (18 - 6 * i)) & 63) as usize] as char
-                    } else {
-                        '='
-                    });
-                }
-            }
-            s
-        };
+        let b64 = common::b64(&self.bin);
         doc["asset"] = json!({"version": "2.0"});
         doc["buffers"] = json!([{"byteLength": self.bin.len(),
             "uri": format!("data:application/octet-stream;base64,{b64}")}]);
@@ -499,9 +482,15 @@ fn malformed_meshes_are_errors_naming_file_and_pointer() {
             Box::new(|d| d["meshes"][0]["primitives"][0]["indices"] = json!(11)),
             format!("{p0}/indices"),
         ),
-        // Indices as floats.
+        // Indices as floats (a SCALAR accessor over the same bytes: half as many floats).
         (
-            Box::new(|d| d["meshes"][0]["primitives"][0]["indices"] = json!(0)),
+            Box::new(|d| {
+                let i = d["meshes"][0]["primitives"][0]["indices"].as_u64().unwrap() as usize;
+                let a = &mut d["accessors"][i];
+                assert_eq!(a["type"], "SCALAR");
+                a["count"] = json!(a["count"].as_u64().unwrap() / 2);
+                a["componentType"] = json!(5126);
+            }),
             format!("{p0}/indices"),
         ),
         // Unknown mode.

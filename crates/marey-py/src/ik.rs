@@ -25,7 +25,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::convert::{rows, rows_mut, to_py_err, IntoPy};
-use crate::scene::{ClipCore, SkeletonCore};
+use crate::scene::{mat_from_rows, ClipCore, SkeletonCore};
 
 /// Local pose rows: translations, rotations, scales.
 type PoseRows<'a> = (&'a [[f64; 3]], &'a [[f64; 4]], &'a [[f64; 3]]);
@@ -108,10 +108,6 @@ fn to_transform(t: &[f64; 3], r: &[f64; 4], s: &[f64; 3]) -> Transform {
         rotation: Quat::from_array(*r),
         scale: Vec3::from_array(*s),
     }
-}
-
-fn mat_from_rows(m: &[f64; 16]) -> Mat4 {
-    Mat4::from_cols_array(m).transpose()
 }
 
 /// Which solver: an iterative one, or the analytic two-bone job.
@@ -585,7 +581,7 @@ fn ik_bake<'py>(
         .py()?;
     let mut raw = baked.clip;
     raw.name = name;
-    let (inner, _) = Clip::from_raw(&raw, sk).py()?;
+    let (inner, _) = Clip::from_raw_owned(raw, sk).py()?;
     let results = &baked.results;
     Ok((
         ClipCore::new(inner),

@@ -10,7 +10,7 @@ use pyo3::prelude::*;
 mod convert;
 mod curves;
 mod interp;
-// ikface: inverse kinematics
+// inverse kinematics
 mod ik;
 mod rotation;
 mod scene;
@@ -25,6 +25,6 @@ fn _marey(m: &Bound<'_, PyModule>) -> PyResult<()> {
     curves::register(m)?;
     scene::register(m)?;
     skin::register(m)?;
-    ik::register(m)?; // ikface
+    ik::register(m)?;
     Ok(())
 }

@@ -30,7 +30,7 @@ use pyo3::prelude::*;
 use crate::convert::{rows, rows_mut, IntoPy};
 
 /// Maps a marey-io error to `OSError` (I/O) or `ValueError` (content), keeping its message.
-fn io_err(e: marey_io::Error) -> PyErr {
+pub(crate) fn io_err(e: marey_io::Error) -> PyErr {
     let msg = e.to_string();
     match &e {
         marey_io::Error::Io { source, .. } => match source.kind() {
@@ -58,7 +58,7 @@ fn rows_of(what: &str, found: usize, expected: usize) -> PyResult<()> {
 }
 
 /// Row-major 16 numbers to a glam matrix.
-fn mat_from_rows(m: &[f64; 16]) -> Mat4 {
+pub(crate) fn mat_from_rows(m: &[f64; 16]) -> Mat4 {
     Mat4::from_cols_array(m).transpose()
 }
 
@@ -502,7 +502,7 @@ impl ClipCore {
     }
 }
 
-fn check_clip(clip: &Clip, skeleton: &Skeleton) -> PyResult<()> {
+pub(crate) fn check_clip(clip: &Clip, skeleton: &Skeleton) -> PyResult<()> {
     if clip.num_joints() == skeleton.num_joints() {
         Ok(())
     } else {

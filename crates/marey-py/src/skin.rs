@@ -11,11 +11,11 @@ use marey::f64::anim::Transform;
 use marey::f64::{Quat, Vec3};
 use marey_io::{Primitive, Surface};
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray2};
-use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyValueError};
+use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::convert::{rows, rows_mut, IntoPy};
-use crate::scene::{ClipCore, SkeletonCore};
+use crate::scene::{check_clip, io_err, ClipCore, SkeletonCore};
 
 /// A drawn primitive of a file.
 #[pyclass(module = "marey._marey", frozen)]
@@ -24,18 +24,6 @@ pub struct SurfaceCore {
     primitive: Primitive,
     name: String,
     target_names: Vec<String>,
-}
-
-fn io_err(e: marey_io::Error) -> PyErr {
-    let msg = e.to_string();
-    match &e {
-        marey_io::Error::Io { source, .. } => match source.kind() {
-            std::io::ErrorKind::NotFound => PyFileNotFoundError::new_err(msg),
-            std::io::ErrorKind::PermissionDenied => PyPermissionError::new_err(msg),
-            _ => PyOSError::new_err(msg),
-        },
-        _ => PyValueError::new_err(msg),
-    }
 }
 
 fn method(name: &str) -> PyResult<marey::f64::deform::Method> {
@@ -192,13 +180,7 @@ impl SurfaceCore {
             .map_err(|_| PyValueError::new_err("`times` must be C-contiguous"))?;
         let sk = &skeleton.inner;
         if let Some(c) = &clip {
-            if c.inner.num_joints() != sk.num_joints() {
-                return Err(PyValueError::new_err(format!(
-                    "the clip has {} joints, the skeleton {}",
-                    c.inner.num_joints(),
-                    sk.num_joints()
-                )));
-            }
+            check_clip(&c.inner, sk)?;
         }
         let clip = clip.as_ref().map(|c| &c.inner);
         let op = rows_mut::<3>(&mut out_positions, "out_positions")?;

@@ -9,14 +9,14 @@
 //!
 //! `cargo bench -p marey --bench anim`
 
-use criterion::{criterion_group, criterion_main, BenchmarkId, Criterion, Throughput};
+use criterion::{criterion_group, criterion_main, Criterion};
 use marey::f32::anim::*;
-use marey::f32::{Mat4, Quat, Vec3};
-use std::hint::black_box;
+use marey::f32::{Quat, Vec3};
 
+#[path = "common/runtime.rs"]
+mod runtime;
 #[path = "common/timing.rs"]
 mod timing;
-use timing::timed;
 
 /// A humanoid-like tree: a spine chain with limbs of 4 hanging off every third spine joint.
 fn skeleton(joints: usize) -> Skeleton {
@@ -84,65 +84,9 @@ fn bench(c: &mut Criterion) {
     let mut group = c.benchmark_group("anim");
     for joints in [24usize, 43] {
         let sk = skeleton(joints);
-        let clip = clip(&sk, 60, 30.0);
-        let duration = clip.duration();
-        let mut pose = vec![Transform::IDENTITY; joints];
-        let mut models = vec![Mat4::IDENTITY; joints];
-        let mut cursor = SamplingCursor::new(&clip);
         // 60 fps playback over a 30 fps clip: about half the frames cross a key.
-        let step = 1.0 / 60.0;
-        let play = Playback {
-            speed: 1.0,
-            looping: Looping::Repeat,
-        };
-        group.throughput(Throughput::Elements(joints as u64));
-
-        let mut frame = 0u32;
-        group.bench_function(BenchmarkId::new("sample_forward", joints), |b| {
-            b.iter_custom(|iters| {
-                timed(iters, || {
-                    frame = frame.wrapping_add(1);
-                    let t = play.clip_time(frame as f32 * step, duration);
-                    clip.sample_forward(t, &mut cursor, sk.rest_pose(), &mut pose)
-                        .unwrap();
-                    black_box(&pose);
-                })
-            })
-        });
-        let mut x = 0.123f32;
-        group.bench_function(BenchmarkId::new("sample_random", joints), |b| {
-            b.iter_custom(|iters| {
-                timed(iters, || {
-                    x = (x + 0.618_034) % 1.0; // golden-ratio jumps across the clip
-                    clip.sample(x * duration, sk.rest_pose(), &mut pose)
-                        .unwrap();
-                    black_box(&pose);
-                })
-            })
-        });
-        group.bench_function(BenchmarkId::new("local_to_model", joints), |b| {
-            b.iter_custom(|iters| {
-                timed(iters, || {
-                    local_to_model(&sk, black_box(&pose), Mat4::IDENTITY, &mut models).unwrap();
-                    black_box(&models);
-                })
-            })
-        });
-        group.bench_function(
-            BenchmarkId::new("sample_forward+local_to_model", joints),
-            |b| {
-                b.iter_custom(|iters| {
-                    timed(iters, || {
-                        frame = frame.wrapping_add(1);
-                        let t = play.clip_time(frame as f32 * step, duration);
-                        clip.sample_forward(t, &mut cursor, sk.rest_pose(), &mut pose)
-                            .unwrap();
-                        local_to_model(&sk, &pose, Mat4::IDENTITY, &mut models).unwrap();
-                        black_box(&models);
-                    })
-                })
-            },
-        );
+        let clip = clip(&sk, 60, 30.0);
+        runtime::per_frame(&mut group, &joints.to_string(), &sk, &clip);
     }
     group.finish();
 }

@@ -6,32 +6,6 @@ use marey::f64::anim::*;
 use marey::f64::ik::*;
 use marey::f64::{Mat4, Quat, Vec3};
 
-/// The solvers implemented so far (all of [`Solver::ALL`] once they land).
-fn solvers() -> Vec<Solver> {
-    Solver::ALL
-        .into_iter()
-        .filter(|s| {
-            let (sk, chain) = bench_chain(2).unwrap();
-            let o = IkOptions {
-                solver: *s,
-                ..IkOptions::default()
-            };
-            let mut out = vec![Quat::IDENTITY; chain.len()];
-            solve(
-                &sk,
-                &chain,
-                sk.rest_pose(),
-                Mat4::IDENTITY,
-                &Target::position(Vec3::Y),
-                &o,
-                &mut Workspace::default(),
-                &mut out,
-            )
-            .is_ok()
-        })
-        .collect()
-}
-
 fn run(
     skeleton: &Skeleton,
     chain: &Chain,
@@ -64,7 +38,7 @@ fn tip_model(skeleton: &Skeleton, chain: &Chain, rotations: &[Quat]) -> Mat4 {
 
 #[test]
 fn bench_chains_reach_every_target_within_limits() {
-    for solver in solvers() {
+    for solver in Solver::ALL {
         for n in [3, 7, 20] {
             let (skeleton, chain) = bench_chain(n).unwrap();
             let options = IkOptions {
@@ -93,6 +67,14 @@ fn bench_chains_reach_every_target_within_limits() {
                 "{:20} n={n:2}: {reached}/100 reached, worst error {worst:.1e} of the length",
                 solver.name()
             );
+            // The README's claim: every solver but the first-order Jacobian transpose reaches
+            // every reachable target (the transpose misses about 13 % on the 3-link chain).
+            let floor = if solver == Solver::JacobianTranspose {
+                75
+            } else {
+                100
+            };
+            assert!(reached >= floor, "{solver:?} n={n}: {reached}/100 reached");
         }
     }
 }
@@ -161,7 +143,7 @@ fn every_limit_kind_holds_for_every_solver() {
     let (s, c) = mixed();
     let goals = random_targets(&s, &c, 5, 60);
     let mut rng = SplitMix64::new(9);
-    for solver in solvers() {
+    for solver in Solver::ALL {
         let options = IkOptions {
             solver,
             ..IkOptions::default()

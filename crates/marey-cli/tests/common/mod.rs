@@ -144,3 +144,23 @@ pub fn read_npy(bytes: &[u8]) -> Npy {
         header,
     }
 }
+
+/// Runs `marey args`, asserting exit status 1, empty stdout and a single stderr line that
+/// starts with "marey: " and contains every `want`. Returns the line.
+pub fn fails(args: &[&str], want: &[&str]) -> String {
+    let out = marey(args);
+    let err = String::from_utf8_lossy(&out.stderr).into_owned();
+    assert_eq!(out.status.code(), Some(1), "{args:?}: {err}");
+    assert!(out.stdout.is_empty(), "{args:?} printed to stdout");
+    let lines: Vec<&str> = err.lines().collect();
+    assert_eq!(lines.len(), 1, "{args:?}: not one line: {err:?}");
+    let line = lines[0];
+    assert!(line.starts_with("marey: "), "{line}");
+    for w in want {
+        assert!(line.contains(w), "{args:?}: {w:?} not in {line:?}");
+    }
+    for bad in ["panicked", "backtrace", "RUST_BACKTRACE", "internal error"] {
+        assert!(!line.contains(bad), "{line}");
+    }
+    line.to_string()
+}

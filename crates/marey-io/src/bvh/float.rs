@@ -203,6 +203,15 @@ mod tests {
                 }
             }
         }
+        // The fast path does apply to the values motion files are made of.
+        for (token, value) in [("-61.086524", -61.086524), ("8.333333e-03", 8.333333e-03)] {
+            let buf = format!("7 {token} ");
+            assert_eq!(
+                parse_prefix(buf.as_bytes(), 2),
+                Some((value, 2 + token.len())),
+                "{buf:?}"
+            );
+        }
     }
 
     #[test]

@@ -318,22 +318,14 @@ impl Bvh {
 /// The sines and cosines of half of each value of `row` taken as degrees, into the first
 /// `row.len()` items of `sin` and `cos` (every value, position channels too, so that the loop is
 /// one straight vectorisable pass): `fastmath::sin_cos`, with its range check made once for the
-/// slice instead of once per value (the results are the same). On x86-64 CPUs with AVX2 (checked
-/// at run time) the loop runs in an AVX2 build of the same code, 4 values per instruction instead
-/// of 2: without FMA, so the results are bit for bit the baseline build's.
+/// slice instead of once per value (the results are the same). Runs in the engine's AVX2 build
+/// where the CPU has it (`marey::simd::dispatch`: 4 values per instruction instead of 2, the same
+/// bits).
 fn half_angle_sin_cos(row: &[f64], sin: &mut [f64], cos: &mut [f64]) {
-    #[cfg(target_arch = "x86_64")]
-    {
-        #[target_feature(enable = "avx2")]
-        unsafe fn avx2(row: &[f64], sin: &mut [f64], cos: &mut [f64]) {
-            half_angle_sin_cos_loop(row, sin, cos);
-        }
-        if std::arch::is_x86_feature_detected!("avx2") {
-            // SAFETY: the CPU supports AVX2, checked just above.
-            return unsafe { avx2(row, sin, cos) };
-        }
-    }
-    half_angle_sin_cos_loop(row, sin, cos);
+    marey::simd::dispatch(
+        #[inline(always)]
+        || half_angle_sin_cos_loop(row, sin, cos),
+    );
 }
 
 #[inline(always)]

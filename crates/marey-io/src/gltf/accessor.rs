@@ -127,7 +127,8 @@ pub(crate) struct Data {
     pub(crate) values: Vec<f64>,
 }
 
-fn components(t: Type) -> usize {
+/// The number of components of an accessor type.
+pub(crate) fn components(t: Type) -> usize {
     match t {
         Type::Scalar => 1,
         Type::Vec2 => 2,

@@ -614,10 +614,11 @@ pub(crate) fn load_bytes(bytes: &[u8], path: &Path) -> Result<Scene> {
                 }
             }
         }
-        let (clip, cw) =
-            Clip::from_raw(&rc, &skeleton).map_err(|e| Error::engine(path, aptr.clone(), e))?;
+        let name = rc.name.clone();
+        let (clip, cw) = Clip::from_raw_owned(rc, &skeleton)
+            .map_err(|e| Error::engine(path, aptr.clone(), e))?;
         for w in cw {
-            warnings.push(format!("{file}: {aptr} ({:?}): {w}", rc.name));
+            warnings.push(format!("{file}: {aptr} ({name:?}): {w}"));
         }
         clips.push(clip);
     }

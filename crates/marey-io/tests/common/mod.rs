@@ -1,7 +1,9 @@
-//! Helpers shared by the integration tests: where ../shared/data is, and file walking.
+//! Helpers shared by the integration tests: where ../shared/data is, file walking, and the
+//! glTF-Validator.
 #![allow(dead_code)]
 
 use std::path::{Path, PathBuf};
+use std::process::Command;
 
 /// `../shared/data` next to the project root, or `None` (the caller prints that it skips).
 pub fn data_dir() -> Option<PathBuf> {
@@ -43,4 +45,65 @@ pub fn scratch(name: &str) -> PathBuf {
     let _ = std::fs::remove_dir_all(&d);
     std::fs::create_dir_all(&d).unwrap();
     d
+}
+
+/// The Khronos glTF-Validator's script (tests/validator, after `npm ci`), or `None` with a
+/// message when node or the package is missing.
+pub fn validator() -> Option<PathBuf> {
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/validator");
+    let ok = dir.join("node_modules/gltf-validator").is_dir()
+        && Command::new("node")
+            .arg("--version")
+            .output()
+            .is_ok_and(|o| o.status.success());
+    if ok {
+        Some(dir.join("validate.js"))
+    } else {
+        eprintln!(
+            "skipped the glTF-Validator: needs node and `npm ci` in {}",
+            dir.display()
+        );
+        None
+    }
+}
+
+/// Runs the validator; panics with its report when it finds errors, else returns its `issues`.
+pub fn validate(script: &Path, file: &Path) -> serde_json::Value {
+    let out = Command::new("node").arg(script).arg(file).output().unwrap();
+    let report = String::from_utf8_lossy(&out.stdout);
+    let v: serde_json::Value = serde_json::from_str(&report).unwrap_or_else(|e| {
+        panic!(
+            "{}: no report ({e}): {}",
+            file.display(),
+            String::from_utf8_lossy(&out.stderr)
+        )
+    });
+    let errors = v["issues"]["numErrors"].as_u64().unwrap();
+    assert_eq!(
+        errors,
+        0,
+        "{}: {}",
+        file.display(),
+        serde_json::to_string_pretty(&v["issues"]).unwrap()
+    );
+    v["issues"].clone()
+}
+
+/// Standard base64 with padding (for `data:` URIs of hand-made documents).
+pub fn b64(bytes: &[u8]) -> String {
+    const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";
+    let mut s = String::new();
+    for c in bytes.chunks(3) {
+        let n = (u32::from(c[0]) << 16)
+            | (u32::from(*c.get(1).unwrap_or(&0)) << 8)
+            | u32::from(*c.get(2).unwrap_or(&0));
+        for i in 0..4 {
+            s.push(if i <= c.len() {
+                A[((n >> (18 - 6 * i)) & 63) as usize] as char
+            } else {
+                '='
+            });
+        }
+    }
+    s
 }

@@ -130,7 +130,7 @@ impl Reader<'_, '_> {
                 ),
             ));
         }
-        let n = components(want);
+        let n = accessor::components(want);
         let found = d.values.len() / n;
         if let Some(c) = count.filter(|&c| c != found) {
             return Err(self.err(
@@ -249,17 +249,6 @@ impl Reader<'_, '_> {
         }
         prim.morph_targets = prim.targets.len();
         Ok(prim)
-    }
-}
-
-fn components(t: Type) -> usize {
-    match t {
-        Type::Scalar => 1,
-        Type::Vec2 => 2,
-        Type::Vec3 => 3,
-        Type::Vec4 | Type::Mat2 => 4,
-        Type::Mat3 => 9,
-        Type::Mat4 => 16,
     }
 }
 

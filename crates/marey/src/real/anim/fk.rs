@@ -294,7 +294,8 @@ mod tests {
     use super::*;
 
     /// The four-lane path gives bit for bit the one-joint [`compose`], and a reference built from
-    /// full matrix products agrees to rounding.
+    /// full matrix products agrees to rounding. (`run` takes the four-lane path in f32 only: in
+    /// the f64 build the bit-for-bit check holds trivially and the rounding check is the test.)
     #[test]
     fn lanes_match_compose() {
         let n = 11; // two groups of four and a tail of three

@@ -209,12 +209,7 @@ impl MorphTrack {
         check_finite("time", &[t])?;
         check_len("out", out.len(), self.count, false)?;
         let n = self.count;
-        let (k, exact) = locate(&self.times, t, &mut { u32::MAX });
-        let (s, dt) = if exact {
-            (0.0, 0.0)
-        } else {
-            fraction(&self.times, k, t)
-        };
+        let At { k, exact, s, dt } = at(&self.times, t, &mut { u32::MAX });
         for (i, o) in out.iter_mut().enumerate() {
             *o = match self.interpolation {
                 Interpolation::CubicSpline => {
@@ -237,8 +232,9 @@ impl MorphTrack {
     }
 }
 
-/// The last key index of every track of a [`Clip`], for [`Clip::sample_forward`]. One cursor per
-/// playing instance; it may be reused with any clip of the same joint count (a stale index only
+/// The last key index of every group of tracks that share key times (see the clip's sampling
+/// layout), for [`Clip::sample_forward`]. One cursor per playing instance; it may be reused with
+/// any clip of the same joint count (it holds room for one group per track; a stale index only
 /// costs a search).
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub struct SamplingCursor {

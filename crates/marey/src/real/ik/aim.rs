@@ -12,6 +12,8 @@
 
 use super::super::anim::{Skeleton, Transform};
 use super::super::prelude::*;
+use super::ccd::{arc, plane_angle};
+use super::limits::unit_axis;
 use super::{Chain, Target, Workspace};
 
 /// The aim job: plain fields, as ozz's `IKAimJob`. `forward`, `up` and `offset` are in the
@@ -81,15 +83,7 @@ impl AimIk {
         }
         check_finite("twist", &[self.twist])?;
         check_finite("weight", &[self.weight])?;
-        let n = self.forward.length();
-        if n < 1e-6 {
-            return Err(Error::Degenerate {
-                what: "forward",
-                index: 0,
-                detail: format!("axis {} has (near) zero length", self.forward),
-            });
-        }
-        Ok(self.forward / n)
+        unit_axis("forward", self.forward)
     }
 
     /// Runs on the joint's model matrix.
@@ -123,18 +117,11 @@ impl AimIk {
         let inside = lt * lt - o_perp.length_squared();
         let u = inside.max(0.0).sqrt();
         let v = o_perp + a * u;
-        let lv = v.length();
-        let mut q = if lv > tiny {
-            Quat::from_rotation_arc(v / lv, t / lt)
-        } else {
-            Quat::IDENTITY
-        };
+        let mut q = arc(v, t, tiny).unwrap_or(Quat::IDENTITY);
         let axis = t / lt;
         let up = q * self.up.normalize_or_zero();
         let pole = inv.transform_vector3(self.pole);
-        let (up_p, pole_p) = (up - axis * axis.dot(up), pole - axis * axis.dot(pole));
-        if up_p.length_squared() > tiny * tiny && pole_p.length_squared() > tiny * tiny {
-            let angle = axis.dot(up_p.cross(pole_p)).atan2(up_p.dot(pole_p));
+        if let Some(angle) = plane_angle(axis, up, pole, tiny) {
             q = Quat::from_axis_angle(axis, angle) * q;
         }
         if self.twist != 0.0 {

@@ -112,7 +112,8 @@ fn check_range(what: &'static str, min: Real, max: Real, lo: Real, hi: Real) -> 
     Ok(())
 }
 
-fn unit_axis(what: &'static str, axis: Vec3) -> Result<Vec3> {
+/// `axis` made unit; an error for a non-finite or (near) zero one.
+pub(crate) fn unit_axis(what: &'static str, axis: Vec3) -> Result<Vec3> {
     check_finite(what, &axis.to_array())?;
     let n = axis.length();
     if n < 1e-6 {

@@ -22,6 +22,8 @@
 
 use super::super::anim::{Skeleton, Transform};
 use super::super::prelude::*;
+use super::ccd::arc;
+use super::limits::unit_axis;
 use super::{Chain, Target, Workspace};
 
 /// The analytic two-bone job: plain fields, as ozz's `IKTwoBoneJob`. All vectors in model space
@@ -112,15 +114,7 @@ impl TwoBoneIk {
         check_finite("twist", &[self.twist])?;
         check_finite("soften", &[self.soften])?;
         check_finite("weight", &[self.weight])?;
-        let n = self.mid_axis.length();
-        if n < 1e-6 {
-            return Err(Error::Degenerate {
-                what: "mid_axis",
-                index: 0,
-                detail: format!("axis {} has (near) zero length", self.mid_axis),
-            });
-        }
-        Ok(self.mid_axis / n)
+        unit_axis("mid_axis", self.mid_axis)
     }
 
     /// Runs on the model matrices of the three joints (the end need not be the mid joint's
@@ -196,12 +190,7 @@ impl TwoBoneIk {
         let e1 = m + bend * v;
         // 3. Aim.
         let lt = t.length();
-        let le1 = e1.length();
-        let aim = if lt > tiny && le1 > tiny {
-            Quat::from_rotation_arc(e1 / le1, t / lt)
-        } else {
-            Quat::IDENTITY
-        };
+        let aim = arc(e1, t, tiny).unwrap_or(Quat::IDENTITY);
         // 4. Pole and twist about the start-to-target axis.
         let mut start_q = aim;
         if lt > tiny {
