@@ -11,7 +11,7 @@
 //! asks for `t0 >= 0`; nothing here needs it).
 
 use super::super::prelude::*;
-use super::plan::{constant, Plan};
+use super::plan::{is_constant, Plan};
 use super::{Interpolation, RawClip, RawTrack, Skeleton, Warning, UNIT_TOLERANCE};
 
 /// A validated track of one channel of one joint. Read-only; see the module doc for its rules.
@@ -177,7 +177,7 @@ fn build_vec3(
             values: tr.values,
             constant: false,
         };
-        track.constant = constant(&track, Vec3::ZERO).is_some();
+        track.constant = is_constant(&track, Vec3::ZERO);
         out[j] = Some(track);
     }
     Ok(out)
@@ -241,7 +241,7 @@ fn build_rotations(
             values,
             constant: false,
         };
-        track.constant = constant(&track, Quat::from_xyzw(0.0, 0.0, 0.0, 0.0)).is_some();
+        track.constant = is_constant(&track, Quat::from_xyzw(0.0, 0.0, 0.0, 0.0));
         out[j] = Some(track);
     }
     Ok(out)

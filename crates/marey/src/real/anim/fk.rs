@@ -24,29 +24,56 @@
 use super::super::prelude::*;
 use super::{Skeleton, Transform};
 
-/// `parent * (T R S)` without forming the local matrix: its last row is `(0, 0, 0, 1)`, so each
-/// of the first three columns costs three products of `parent`'s columns, not four.
+/// The 3 x 3 part (rotation times scale) of a local matrix `T R S` from the rotation's
+/// components and the scale, `m[3 c + r]` being row `r` of column `c`: written once for one
+/// joint (`Real`) and for four joints in SIMD lanes (`Vec4`).
 #[inline(always)]
-fn compose(parent: &Mat4, l: &Transform) -> Mat4 {
-    let (x, y, z, w) = (l.rotation.x, l.rotation.y, l.rotation.z, l.rotation.w);
+fn rotation_scale<T>(x: T, y: T, z: T, w: T, s: [T; 3], one: T) -> [T; 9]
+where
+    T: Copy + core::ops::Add<Output = T> + core::ops::Sub<Output = T> + core::ops::Mul<Output = T>,
+{
     let (x2, y2, z2) = (x + x, y + y, z + z);
     let (xx, xy, xz) = (x * x2, x * y2, x * z2);
     let (yy, yz, zz) = (y * y2, y * z2, z * z2);
     let (wx, wy, wz) = (w * x2, w * y2, w * z2);
-    let s = l.scale;
-    let t = l.translation;
+    [
+        (one - (yy + zz)) * s[0],
+        (xy + wz) * s[0],
+        (xz - wy) * s[0],
+        (xy - wz) * s[1],
+        (one - (xx + zz)) * s[1],
+        (yz + wx) * s[1],
+        (xz + wy) * s[2],
+        (yz - wx) * s[2],
+        (one - (xx + yy)) * s[2],
+    ]
+}
+
+/// `parent * local` from the local matrix's 3 x 3 part `m` (as [`rotation_scale`] gives it) and
+/// its translation `t`: its last row is `(0, 0, 0, 1)`, so each of the first three columns costs
+/// three products of `parent`'s columns, not four.
+#[inline(always)]
+fn assemble(parent: &Mat4, m: &[Real; 9], t: Vec3) -> Mat4 {
     let column =
         |a: Real, b: Real, c: Real| parent.x_axis * a + parent.y_axis * b + parent.z_axis * c;
     Mat4::from_cols(
-        column((1.0 - (yy + zz)) * s.x, (xy + wz) * s.x, (xz - wy) * s.x),
-        column((xy - wz) * s.y, (1.0 - (xx + zz)) * s.y, (yz + wx) * s.y),
-        column((xz + wy) * s.z, (yz - wx) * s.z, (1.0 - (xx + yy)) * s.z),
+        column(m[0], m[1], m[2]),
+        column(m[3], m[4], m[5]),
+        column(m[6], m[7], m[8]),
         column(t.x, t.y, t.z) + parent.w_axis,
     )
 }
 
-/// The 3 x 3 parts (rotation times scale) of four joints' local matrices, one joint per lane:
-/// `m[3 c + r]` is row `r` of column `c`. The same operations as [`compose`], four at a time.
+/// `parent * (T R S)` without forming the local matrix.
+#[inline(always)]
+fn compose(parent: &Mat4, l: &Transform) -> Mat4 {
+    let (q, s) = (l.rotation, l.scale);
+    let m = rotation_scale(q.x, q.y, q.z, q.w, [s.x, s.y, s.z], 1.0);
+    assemble(parent, &m, l.translation)
+}
+
+/// The 3 x 3 parts of four joints' local matrices, one joint per lane: [`rotation_scale`] four
+/// at a time.
 #[inline(always)]
 fn linear4(l: [&Transform; 4]) -> [[Real; 4]; 9] {
     let q = Mat4::from_cols(
@@ -56,11 +83,6 @@ fn linear4(l: [&Transform; 4]) -> [[Real; 4]; 9] {
         Vec4::from(l[3].rotation),
     )
     .transpose();
-    let (x, y, z, w) = (q.x_axis, q.y_axis, q.z_axis, q.w_axis);
-    let (x2, y2, z2) = (x + x, y + y, z + z);
-    let (xx, xy, xz) = (x * x2, x * y2, x * z2);
-    let (yy, yz, zz) = (y * y2, y * z2, z * z2);
-    let (wx, wy, wz) = (w * x2, w * y2, w * z2);
     let s = |f: fn(&Vec3) -> Real| {
         Vec4::new(
             f(&l[0].scale),
@@ -69,37 +91,15 @@ fn linear4(l: [&Transform; 4]) -> [[Real; 4]; 9] {
             f(&l[3].scale),
         )
     };
-    let (sx, sy, sz) = (s(|v| v.x), s(|v| v.y), s(|v| v.z));
-    let one = Vec4::ONE;
-    [
-        (one - (yy + zz)) * sx,
-        (xy + wz) * sx,
-        (xz - wy) * sx,
-        (xy - wz) * sy,
-        (one - (xx + zz)) * sy,
-        (yz + wx) * sy,
-        (xz + wy) * sz,
-        (yz - wx) * sz,
-        (one - (xx + yy)) * sz,
-    ]
-    .map(|v| v.to_array())
+    let scale = [s(|v| v.x), s(|v| v.y), s(|v| v.z)];
+    rotation_scale(q.x_axis, q.y_axis, q.z_axis, q.w_axis, scale, Vec4::ONE).map(|v| v.to_array())
 }
 
 /// `parent * local` from the local matrix's 3 x 3 part in lane `lane` of [`linear4`]'s result:
 /// bit for bit [`compose`].
 #[inline(always)]
 fn compose_lane(parent: &Mat4, m: &[[Real; 4]; 9], lane: usize, t: Vec3) -> Mat4 {
-    let column = |c: usize| {
-        parent.x_axis * m[3 * c][lane]
-            + parent.y_axis * m[3 * c + 1][lane]
-            + parent.z_axis * m[3 * c + 2][lane]
-    };
-    Mat4::from_cols(
-        column(0),
-        column(1),
-        column(2),
-        parent.x_axis * t.x + parent.y_axis * t.y + parent.z_axis * t.z + parent.w_axis,
-    )
+    assemble(parent, &m.map(|c| c[lane]), t)
 }
 
 /// The kernel: the `count` joints `joint(0), joint(1), ...` of the pose, in that order, each

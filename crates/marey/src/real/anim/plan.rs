@@ -138,9 +138,9 @@ impl Hasher for Fnv {
     }
 }
 
-/// The value of a track whose every sample is that value, if it is one.
+/// Whether every sample of the track is its first key's value.
 /// `zero` is the type's zero (CUBICSPLINE tangents must be zero too).
-pub(super) fn constant<T: Copy + PartialEq>(track: &Track<T>, zero: T) -> Option<T> {
+pub(super) fn is_constant<T: Copy + PartialEq>(track: &Track<T>, zero: T) -> bool {
     let first = track.key_value(0);
     let same = (0..track.times.len()).all(|k| track.key_value(k) == first);
     let flat = track.interpolation != Interpolation::CubicSpline
@@ -149,7 +149,7 @@ pub(super) fn constant<T: Copy + PartialEq>(track: &Track<T>, zero: T) -> Option
             .iter()
             .enumerate()
             .all(|(i, &v)| i % 3 == 1 || v == zero);
-    (same && flat).then_some(first)
+    same && flat
 }
 
 impl Plan {

@@ -138,14 +138,6 @@ pub(super) fn at(times: &[Real], t: Real, hint: &mut u32) -> At {
 }
 
 impl Track<Vec3> {
-    #[inline(always)]
-    fn eval(&self, t: Real, hint: &mut u32) -> Vec3 {
-        if self.constant {
-            return self.key_value(0);
-        }
-        self.eval_at(at(&self.times, t, hint))
-    }
-
     /// The value at a located time (not for constant tracks, which the plan hoists).
     #[inline(always)]
     pub(super) fn eval_at(&self, At { k, exact, s, dt }: At) -> Vec3 {
@@ -163,19 +155,14 @@ impl Track<Vec3> {
     /// the first key).
     #[must_use]
     pub fn sample(&self, t: Real) -> Vec3 {
-        self.eval(t, &mut { u32::MAX })
+        if self.constant {
+            return self.key_value(0);
+        }
+        self.eval_at(at(&self.times, t, &mut { u32::MAX }))
     }
 }
 
 impl Track<Quat> {
-    #[inline(always)]
-    fn eval(&self, t: Real, hint: &mut u32) -> Quat {
-        if self.constant {
-            return self.key_value(0);
-        }
-        self.eval_at(at(&self.times, t, hint))
-    }
-
     /// The value at a located time (not for constant tracks, which the plan hoists).
     #[inline(always)]
     pub(super) fn eval_at(&self, At { k, exact, s, dt }: At) -> Quat {
@@ -196,7 +183,10 @@ impl Track<Quat> {
     /// NaN where a CUBICSPLINE track passes through zero); a NaN time gives the first key.
     #[must_use]
     pub fn sample(&self, t: Real) -> Quat {
-        self.eval(t, &mut { u32::MAX })
+        if self.constant {
+            return self.key_value(0);
+        }
+        self.eval_at(at(&self.times, t, &mut { u32::MAX }))
     }
 }
 
