@@ -8,15 +8,16 @@
 //! w)`, scales `(N, 3)`; 4 x 4 matrices as `(N, 16)` rows in numpy's row-major layout
 //! (`m[4 * row + col]`, column vectors, translation in the last column). Outputs are preallocated
 //! by the Python layer; batch work (sampling, forward kinematics) runs with the GIL released, in
-//! parallel over blocks of frames small enough for a block's poses and matrices to stay in cache
-//! (whole-clip intermediates made FK memory-bound: 6x slower on 01_01.bvh); within a block the
-//! engine does the work: `Clip::sample_forward` with one cursor per block (no binary search for
-//! increasing times; the same values for any order) and `local_to_model_batch`. File errors keep
+//! parallel over blocks of frames, each frame taken from its input rows to its output rows before
+//! the next, so that nothing of the size of the batch is stored between the steps (whole-clip
+//! intermediates made FK memory-bound: 6x slower on 01_01.bvh); the engine does the work:
+//! `Clip::sample_forward` with one cursor per block (no binary search for increasing times; the
+//! same values for any order) and `local_to_model_with`, which reads the numpy rows. File errors keep
 //! marey-io's message (file, place, found, expected): I/O problems become `OSError`
 //! (`FileNotFoundError`, `PermissionError`), bad content `ValueError`.
 
 use marey::f64::anim::{
-    local_to_model_batch, Clip, Interpolation, SamplingCursor, Skeleton, Skin, Track, Transform,
+    local_to_model_with, Clip, Interpolation, SamplingCursor, Skeleton, Skin, Track, Transform,
 };
 use marey::f64::{Mat4, Quat, Vec3};
 use marey_io::{
@@ -109,7 +110,7 @@ fn write_pose(poses: &[Transform], t: &mut [[f64; 3]], r: &mut [[f64; 4]], s: &m
 /// sixteen single-number copies, and, with `stream`, stored past the caches (non-temporal) when
 /// `out` is 32-byte aligned: a batch's matrices (13 MB for 01_01.bvh) are more than the caches
 /// hold, and ordinary stores first read every line they write from memory. Moves only: the same
-/// numbers either way.
+/// numbers either way. Streamed stores are weakly ordered: the caller ends with [`fence`].
 #[inline(always)]
 fn matrices_to_rows(models: &[Mat4], out: &mut [[f64; 16]], stream: bool) {
     #[cfg(target_arch = "x86_64")]
@@ -123,6 +124,15 @@ fn matrices_to_rows(models: &[Mat4], out: &mut [[f64; 16]], stream: bool) {
     }
 }
 
+/// Makes the streamed stores of [`matrices_to_rows`] visible before the call returns to Python.
+fn fence() {
+    #[cfg(target_arch = "x86_64")]
+    // SAFETY: SSE is part of x86-64.
+    unsafe {
+        std::arch::x86_64::_mm_sfence()
+    };
+}
+
 /// [`matrices_to_rows`] in AVX.
 ///
 /// # Safety
@@ -132,7 +142,7 @@ fn matrices_to_rows(models: &[Mat4], out: &mut [[f64; 16]], stream: bool) {
 unsafe fn matrices_to_rows_avx(models: &[Mat4], out: &mut [[f64; 16]], stream: bool) {
     use std::arch::x86_64::{
         __m256d, _mm256_loadu2_m128d, _mm256_storeu_pd, _mm256_stream_pd, _mm256_unpackhi_pd,
-        _mm256_unpacklo_pd, _mm_sfence,
+        _mm256_unpacklo_pd,
     };
     // Every row starts 32 bytes after the one before, so one check covers them all (the Python
     // layer allocates its outputs 32-byte aligned; a caller's `out=` may not be). No 16-byte
@@ -163,10 +173,6 @@ unsafe fn matrices_to_rows_avx(models: &[Mat4], out: &mut [[f64; 16]], stream: b
             }
         }
     }
-    if stream {
-        // Non-temporal stores are weakly ordered: make them visible before returning.
-        _mm_sfence();
-    }
 }
 
 /// Writes model matrices (row-major) and/or their translation columns.
@@ -187,28 +193,27 @@ fn write_models(
     }
 }
 
-/// About this many joint-frames per block of [`by_blocks`]: small enough that a block's local
-/// poses (80 bytes each) and model matrices (128 bytes each) stay in a core's cache.
+/// About this many joint-frames per block of [`by_frames`] (the unit of parallel work).
 const BLOCK: usize = 2048;
 
-/// Scratch buffers of one block.
-type Scratch = (Vec<Transform>, Vec<Mat4>);
-
-/// Runs `block(frames, scratch)` over `frames` frames of `joints` joints in blocks of about
-/// [`BLOCK`] joint-frames, in parallel over blocks, with buffers reused within each thread:
-/// `block` fills `scratch.1` with the block's model matrices (frame-major), which are then
-/// written to the block's rows of `matrices` and/or `positions`. Keeping a block's intermediate
-/// poses and matrices in cache instead of whole-clip arrays in memory is what makes batch FK
-/// fast; the engine's batch functions do the work within each block.
-fn by_blocks<F>(
+/// Runs `frame(state, f, models)` for each of `frames` frames of `joints` joints, which fills
+/// `models` with frame `f`'s model matrices; they are then written at once, while in cache, to
+/// the frame's rows of `matrices` and/or `positions`. Frames go in blocks of about [`BLOCK`]
+/// joint-frames, in parallel over blocks, each block in order with its own `init()` state (a
+/// sampling cursor, say). Doing a frame from its input to its output rows before the next,
+/// rather than a block's poses, then its matrices, then its rows, overlaps the memory traffic
+/// with the arithmetic.
+fn by_frames<S, I, F>(
     frames: usize,
     joints: usize,
     matrices: Option<&mut [[f64; 16]]>,
     positions: Option<&mut [[f64; 3]]>,
-    block: F,
+    init: I,
+    frame: F,
 ) -> marey::Result<()>
 where
-    F: Fn(std::ops::Range<usize>, &mut Scratch) -> marey::Result<()> + Sync,
+    I: Fn() -> S + Sync,
+    F: Fn(&mut S, usize, &mut [Mat4]) -> marey::Result<()> + Sync,
 {
     use rayon::prelude::*;
     if frames == 0 || joints == 0 {
@@ -230,29 +235,38 @@ where
     om.resize_with(n, || None);
     op.resize_with(n, || None);
     om.into_par_iter().zip(op).enumerate().try_for_each_init(
-        || (Vec::new(), Vec::new()),
-        |scratch: &mut Scratch, (b, (m, p))| {
+        || vec![Mat4::IDENTITY; joints],
+        |models: &mut Vec<Mat4>, (b, (mut m, mut p))| {
             let range = b * per..((b + 1) * per).min(frames);
             // The conversions in and out are compiled into the engine's AVX2 build too.
-            marey::simd::dispatch(
+            let done = marey::simd::dispatch(
                 #[inline(always)]
                 || {
-                    block(range, scratch)?;
-                    write_models(&scratch.1, m, p, stream);
+                    let mut state = init();
+                    for (k, f) in range.enumerate() {
+                        frame(&mut state, f, models)?;
+                        let rows = k * joints..(k + 1) * joints;
+                        write_models(
+                            models,
+                            m.as_deref_mut().map(|m| &mut m[rows.clone()]),
+                            p.as_deref_mut().map(|p| &mut p[rows]),
+                            stream,
+                        );
+                    }
                     Ok(())
                 },
-            )
+            );
+            if stream {
+                fence();
+            }
+            done
         },
     )
 }
 
-/// The roots for frames `range`: all of them when there is one, else the range's own.
-fn roots_of(roots: &[Mat4], range: std::ops::Range<usize>) -> &[Mat4] {
-    if roots.len() == 1 {
-        roots
-    } else {
-        &roots[range]
-    }
+/// The root of frame `f`: the one root, or the frame's own.
+fn root_of(roots: &[Mat4], f: usize) -> Mat4 {
+    roots[if roots.len() == 1 { 0 } else { f }]
 }
 
 /// The first non-finite time as the engine's error (blocks would report indices within a block).
@@ -455,28 +469,22 @@ impl SkeletonCore {
         let j = sk.num_joints();
         py.detach(|| {
             let roots: Vec<Mat4> = roots.iter().map(mat_from_rows).collect();
-            by_blocks(
+            by_frames(
                 frames,
                 j,
                 om,
                 op,
+                || (),
                 #[inline(always)]
-                |range, (local, models)| {
-                    let rows = range.start * j..range.end * j;
-                    local.clear();
-                    local.extend(
-                        t[rows.clone()]
-                            .iter()
-                            .zip(&r[rows.clone()])
-                            .zip(&s[rows])
-                            .map(|((t, r), s)| Transform {
-                                translation: Vec3::from_array(*t),
-                                rotation: Quat::from_array(*r),
-                                scale: Vec3::from_array(*s),
-                            }),
-                    );
-                    models.resize(local.len(), Mat4::IDENTITY);
-                    local_to_model_batch(sk, local, roots_of(&roots, range), models)
+                |_, f, models| {
+                    // Straight from the numpy rows.
+                    let (t, r, s) = (&t[f * j..][..j], &r[f * j..][..j], &s[f * j..][..j]);
+                    let local = |i: usize| Transform {
+                        translation: Vec3::from_array(t[i]),
+                        rotation: Quat::from_array(r[i]),
+                        scale: Vec3::from_array(s[i]),
+                    };
+                    local_to_model_with(sk, local, root_of(&roots, f), models)
                 },
             )
         })
@@ -681,17 +689,17 @@ impl ClipCore {
         py.detach(|| {
             check_times(ts)?;
             let roots: Vec<Mat4> = roots.iter().map(mat_from_rows).collect();
-            by_blocks(
+            by_frames(
                 ts.len(),
                 j,
                 om,
                 op,
+                || (SamplingCursor::new(clip), vec![Transform::IDENTITY; j]),
                 #[inline(always)]
-                |range, (poses, models)| {
-                    poses.resize(range.len() * j, Transform::IDENTITY);
-                    models.resize(range.len() * j, Mat4::IDENTITY);
-                    sample_block(clip, &ts[range.clone()], sk.rest_pose(), poses)?;
-                    local_to_model_batch(sk, poses, roots_of(&roots, range), models)
+                |(cursor, pose), f, models| {
+                    // The forward sampler: see `sample_block`.
+                    clip.sample_forward(ts[f], cursor, sk.rest_pose(), pose)?;
+                    local_to_model_with(sk, |i| pose[i], root_of(&roots, f), models)
                 },
             )
         })

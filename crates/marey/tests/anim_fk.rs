@@ -145,39 +145,65 @@ macro_rules! suite {
                 assert_eq!(from_root, again);
             }
 
+            /// The batch and `local_to_model_with` give every bit of the per-frame result, the
+            /// last row included, for 0 to 9 frames and 37, per-frame roots and one root, roots
+            /// that are not affine.
             #[test]
             fn batch_equals_per_frame_bit_for_bit() {
                 let sk = figure();
-                let frames = 37;
-                let mut local = Vec::new();
-                let mut roots = Vec::new();
-                for f in 0..frames {
-                    let x = f as Real * 0.37;
-                    for (j, rest) in sk.rest_pose().iter().enumerate() {
-                        let a = x + j as Real;
-                        local.push(Transform::from_trs(
-                            rest.translation + Vec3::new(a.sin(), a.cos(), 0.1 * a),
-                            (Quat::from_rotation_x(a) * Quat::from_rotation_y(0.5 * a)).normalize(),
-                            Vec3::new(1.0, 1.0 + 0.1 * a.sin(), 1.0),
-                        ));
-                    }
-                    roots.push(Mat4::from_rotation_translation(
-                        Quat::from_rotation_z(x),
-                        Vec3::new(x, 0.0, 1.0),
-                    ));
-                }
                 let j = sk.num_joints();
-                let mut batch = vec![Mat4::IDENTITY; frames * j];
-                local_to_model_batch(&sk, &local, &roots, &mut batch).unwrap();
-                let mut one = vec![Mat4::IDENTITY; j];
-                for f in 0..frames {
-                    local_to_model(&sk, &local[f * j..(f + 1) * j], roots[f], &mut one).unwrap();
-                    assert_eq!(&batch[f * j..(f + 1) * j], &one[..], "frame {f}");
+                let bits = |m: &[Mat4]| -> Vec<_> {
+                    m.iter()
+                        .flat_map(|m| m.to_cols_array().map(|x| x.to_bits()))
+                        .collect()
+                };
+                for frames in (0..10).chain([37]) {
+                    let mut local = Vec::new();
+                    let mut roots = Vec::new();
+                    for f in 0..frames {
+                        let x = f as Real * 0.37;
+                        for (j, rest) in sk.rest_pose().iter().enumerate() {
+                            let a = x + j as Real;
+                            local.push(Transform::from_trs(
+                                rest.translation + Vec3::new(a.sin(), a.cos(), -0.1 * a),
+                                (Quat::from_rotation_x(a) * Quat::from_rotation_y(0.5 * a))
+                                    .normalize(),
+                                Vec3::new(1.0, 1.0 + 0.1 * a.sin(), -0.5),
+                            ));
+                        }
+                        let mut root = Mat4::from_rotation_translation(
+                            Quat::from_rotation_z(x),
+                            Vec3::new(x, 0.0, 1.0),
+                        );
+                        root.x_axis.w = -0.25 * x; // a projective last row
+                        root.w_axis.w = 1.0 + x;
+                        roots.push(root);
+                    }
+                    let mut batch = vec![Mat4::IDENTITY; frames * j];
+                    local_to_model_batch(&sk, &local, &roots, &mut batch).unwrap();
+                    let mut one = vec![Mat4::IDENTITY; j];
+                    for f in 0..frames {
+                        local_to_model(&sk, &local[f * j..(f + 1) * j], roots[f], &mut one)
+                            .unwrap();
+                        assert_eq!(bits(&batch[f * j..(f + 1) * j]), bits(&one), "frame {f}");
+                        // The same through an accessor.
+                        let mut with = vec![Mat4::IDENTITY; j];
+                        local_to_model_with(&sk, |i| local[f * j + i], roots[f], &mut with)
+                            .unwrap();
+                        assert_eq!(bits(&with), bits(&one), "frame {f}");
+                        let short = local_to_model_with(&sk, |i| local[i], roots[f], &mut one[1..]);
+                        assert!(matches!(short, Err(marey::Error::Length { .. })));
+                    }
+                    // One root for all frames.
+                    if frames > 5 {
+                        local_to_model_batch(&sk, &local, &roots[..1], &mut batch).unwrap();
+                        for f in [1, 5] {
+                            local_to_model(&sk, &local[f * j..(f + 1) * j], roots[0], &mut one)
+                                .unwrap();
+                            assert_eq!(bits(&batch[f * j..(f + 1) * j]), bits(&one));
+                        }
+                    }
                 }
-                // One root for all frames.
-                local_to_model_batch(&sk, &local, &roots[..1], &mut batch).unwrap();
-                local_to_model(&sk, &local[5 * j..6 * j], roots[0], &mut one).unwrap();
-                assert_eq!(&batch[5 * j..6 * j], &one[..]);
             }
 
             #[test]

@@ -75,7 +75,7 @@ fn compose(parent: &Mat4, l: &Transform) -> Mat4 {
 /// The 3 x 3 parts of four joints' local matrices, one joint per lane: [`rotation_scale`] four
 /// at a time.
 #[inline(always)]
-fn linear4(l: [&Transform; 4]) -> [[Real; 4]; 9] {
+fn linear4(l: &[Transform; 4]) -> [[Real; 4]; 9] {
     let q = Mat4::from_cols(
         Vec4::from(l[0].rotation),
         Vec4::from(l[1].rotation),
@@ -115,7 +115,7 @@ fn compose_lane(parent: &Mat4, m: &[[Real; 4]; 9], lane: usize, t: Vec3) -> Mat4
 #[inline(always)]
 fn run(
     parents: &[i16],
-    local: &[Transform],
+    local: impl Fn(usize) -> Transform,
     root: Mat4,
     out: &mut [Mat4],
     count: usize,
@@ -134,10 +134,11 @@ fn run(
     if Real::EPSILON > 1e-10 {
         while n + 4 <= count {
             let idx = [joint(n), joint(n + 1), joint(n + 2), joint(n + 3)];
-            let m = linear4(idx.map(|i| &local[i]));
+            let l = idx.map(&local);
+            let m = linear4(&l);
             for (lane, &i) in idx.iter().enumerate() {
                 let parent = parent_of(out, i);
-                out[i] = compose_lane(&parent, &m, lane, local[i].translation);
+                out[i] = compose_lane(&parent, &m, lane, l[lane].translation);
             }
             n += 4;
         }
@@ -145,7 +146,7 @@ fn run(
     for n in n..count {
         let i = joint(n);
         let parent = parent_of(out, i);
-        out[i] = compose(&parent, &local[i]);
+        out[i] = compose(&parent, &local(i));
     }
 }
 
@@ -154,9 +155,36 @@ fn run(
 fn run_all(skeleton: &Skeleton, local: &[Transform], root: Mat4, out: &mut [Mat4]) {
     let order = skeleton.by_depth();
     let (local, out) = (&local[..order.len()], &mut out[..order.len()]);
+    run(
+        skeleton.parents(),
+        |i| local[i],
+        root,
+        out,
+        order.len(),
+        |n| order[n] as usize,
+    );
+}
+
+/// [`local_to_model`] for a pose kept in another layout: joint `i`'s local transform is
+/// `local(i)` (the Python bindings read numpy rows this way, without first copying a batch of
+/// poses into `Transform`s). It makes no choice of build: call it inside
+/// [`crate::simd::dispatch`], which then compiles it and `local` into the AVX2 build.
+///
+/// # Errors
+/// [`Error::Length`] unless `out` has one item per joint.
+#[inline(always)]
+pub fn local_to_model_with(
+    skeleton: &Skeleton,
+    local: impl Fn(usize) -> Transform,
+    root: Mat4,
+    out: &mut [Mat4],
+) -> Result<()> {
+    check_len("out", out.len(), skeleton.num_joints(), false)?;
+    let order = skeleton.by_depth();
     run(skeleton.parents(), local, root, out, order.len(), |n| {
         order[n] as usize
     });
+    Ok(())
 }
 
 fn check(skeleton: &Skeleton, local: &[Transform], out: &[Mat4]) -> Result<()> {
@@ -210,9 +238,14 @@ pub fn local_to_model_from(
     crate::simd::dispatch(
         #[inline(always)]
         || {
-            run(skeleton.parents(), local, root, out, end - joint, |n| {
-                joint + n
-            })
+            run(
+                skeleton.parents(),
+                |i| local[i],
+                root,
+                out,
+                end - joint,
+                |n| joint + n,
+            )
         },
     );
     Ok(())
@@ -317,7 +350,14 @@ mod tests {
         // By depth, as `Skeleton::by_depth` orders them: lanes hold joints that are not
         // consecutive, and every parent comes from an earlier group.
         let order = [0, 3, 6, 9, 1, 4, 7, 10, 2, 5, 8];
-        run(&parents, &local, root, &mut out, n as usize, |k| order[k]);
+        run(
+            &parents,
+            |i| local[i],
+            root,
+            &mut out,
+            n as usize,
+            |k| order[k],
+        );
         for i in 0..n as usize {
             let p = parents[i];
             let parent = if p < 0 { root } else { out[p as usize] };

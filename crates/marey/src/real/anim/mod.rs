@@ -81,7 +81,9 @@ pub mod warning;
 
 pub use blend::{add, additive_delta, blend, cross_fade, Layer};
 pub use clip::{Clip, MorphTrack, Track};
-pub use fk::{local_to_model, local_to_model_batch, local_to_model_from, model_positions};
+pub use fk::{
+    local_to_model, local_to_model_batch, local_to_model_from, local_to_model_with, model_positions,
+};
 pub use playback::{Looping, Playback};
 pub use raw_clip::{Interpolation, RawClip, RawMorphTrack, RawTrack};
 pub use sample::SamplingCursor;
