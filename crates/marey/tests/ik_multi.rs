@@ -308,24 +308,53 @@ fn invalid_effector_sets() {
             })
         ));
     }
-    {
-        // Negative weight.
-        let effectors = [Effector {
-            chain: &l,
-            target: Target::position(Vec3::X),
-            weight: -1.0,
-        }];
-        let mut results = [IkResult::default(); 1];
-        assert!(solve_multi(
-            &s,
-            &effectors,
-            s.rest_pose(),
-            Mat4::IDENTITY,
-            &options,
-            &mut Workspace::default(),
-            &mut out,
-            &mut results
-        )
-        .is_err());
+    // Weights that are not numbers >= 0, with every solver (CCD and FABRIK too, which could
+    // have skipped them): a typed error, and `out` untouched.
+    for solver in Solver::ALL {
+        let options = IkOptions {
+            solver,
+            ..IkOptions::default()
+        };
+        for weight in [-1.0, f64::NAN, f64::INFINITY] {
+            let effectors = [
+                Effector {
+                    chain: &l,
+                    target: Target::position(Vec3::X),
+                    weight: 1.0,
+                },
+                Effector {
+                    chain: &l,
+                    target: Target::position(Vec3::Y),
+                    weight,
+                },
+            ];
+            let mut results = [IkResult::default(); 2];
+            let three = Transform::from_trs(Vec3::ZERO, Quat::IDENTITY, Vec3::splat(3.0));
+            let mut out = vec![three; s.num_joints()];
+            let e = solve_multi(
+                &s,
+                &effectors,
+                s.rest_pose(),
+                Mat4::IDENTITY,
+                &options,
+                &mut Workspace::default(),
+                &mut out,
+                &mut results,
+            );
+            match e {
+                Err(marey::Error::InvalidArgument {
+                    what: "weight",
+                    message,
+                }) => {
+                    assert!(message.contains("effector 1"), "{message}")
+                }
+                Err(marey::Error::NonFinite { what: "weight", .. }) => assert!(!weight.is_finite()),
+                other => panic!("{solver:?}, weight {weight}: {other:?}"),
+            }
+            assert!(
+                out.iter().all(|t| t.scale == Vec3::splat(3.0)),
+                "{solver:?}"
+            );
+        }
     }
 }

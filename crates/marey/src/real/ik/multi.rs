@@ -10,6 +10,7 @@
 use super::super::anim::{Skeleton, Transform};
 use super::super::prelude::*;
 use super::solve::{attempts, blend, result};
+use super::state::check_weight;
 use super::{solve, Chain, IkOptions, IkResult, Target, Workspace};
 
 /// One effector: a chain (root joint to the effector's tip joint), its target and its weight.
@@ -32,7 +33,9 @@ pub struct Effector<'a> {
 /// # Errors
 /// [`Error::Length`] for `out` (one per joint) or `results` (one per effector);
 /// [`Error::InvalidArgument`] `"effectors"` for none, or for Jacobian solvers whose chains do not
-/// share their root; the errors of [`solve()`].
+/// share their root; [`Error::NonFinite`] or [`Error::InvalidArgument`] `"weight"` for a weight
+/// that is not a number ≥ 0 (with every solver; `out` is then untouched); the errors of
+/// [`solve()`].
 #[allow(clippy::too_many_arguments)]
 pub fn solve_multi(
     skeleton: &Skeleton,
@@ -54,6 +57,10 @@ pub fn solve_multi(
             what: "effectors",
             message: "expected at least one effector".into(),
         });
+    }
+    // Every solver, before anything is written (CCD and FABRIK would skip a bad weight).
+    for (i, e) in effectors.iter().enumerate() {
+        check_weight(i, e.weight)?;
     }
     out.copy_from_slice(pose);
     let ws = workspace;

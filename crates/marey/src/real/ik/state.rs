@@ -120,13 +120,7 @@ impl Workspace {
                 });
             }
             target.check()?;
-            check_finite("weight", &[*weight])?;
-            if *weight < 0.0 {
-                return Err(Error::InvalidArgument {
-                    what: "weight",
-                    message: format!("effector {i}: expected a weight >= 0, got {weight}"),
-                });
-            }
+            check_weight(i, *weight)?;
             self.joints.extend_from_slice(chain.joints());
         }
         if chains.len() > 1 {
@@ -358,4 +352,16 @@ impl Workspace {
                     && (t.rotation_weight == 0.0 || re <= rotation_tolerance))
         })
     }
+}
+
+/// Effector `i`'s weight must be finite and at least 0.
+pub(super) fn check_weight(i: usize, weight: Real) -> Result<()> {
+    check_finite("weight", &[weight])?;
+    if weight < 0.0 {
+        return Err(Error::InvalidArgument {
+            what: "weight",
+            message: format!("effector {i}: expected a weight >= 0, got {weight}"),
+        });
+    }
+    Ok(())
 }
