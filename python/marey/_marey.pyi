@@ -230,7 +230,14 @@ class SkinCore:
 def load_file(
     path: str, position_mode: str = "replace"
 ) -> tuple[
-    SkeletonCore, list[ClipCore], list[SkinCore], list[str], str, float | None, list[str]
+    SkeletonCore,
+    list[ClipCore],
+    list[SkinCore],
+    list[str],
+    str,
+    float | None,
+    list[str],
+    MeshesCore | None,
 ]: ...
 def save_file(
     path: str,
@@ -297,7 +304,10 @@ class SurfaceCore:
         out_normals: _SF | None = None,
     ) -> None: ...
 
-def load_surfaces(path: str) -> list[SurfaceCore]: ...
+@_final_scene
+class MeshesCore: ...
+
+def surfaces_of(meshes: MeshesCore) -> list[SurfaceCore]: ...
 
 # --- ik.rs -----------------------------------------------------------------------------------
 

@@ -544,13 +544,14 @@ class Scene:
 
     @property
     def surfaces(self) -> list[Any]:
-        """The file's drawn mesh primitives, :class:`marey.Surface` (glTF; read from ``path`` on
-        first use, empty for BVH or a scene built in memory)."""
+        """The file's drawn mesh primitives, :class:`marey.Surface` (glTF; built on first use from
+        the meshes read by :func:`load`, empty for BVH or a scene built in memory)."""
         cached = self.__dict__.get("_surfaces")
         if cached is None:
-            from ._skin import load_surfaces
+            from ._skin import surfaces_of
 
-            cached = load_surfaces(self.path, self.skeleton) if self.path and self.source == "gltf" else []
+            meshes = self.__dict__.get("_meshes_core")
+            cached = surfaces_of(meshes, self.skeleton) if meshes is not None else []
             self.__dict__["_surfaces"] = cached
         return cached
 
@@ -585,9 +586,11 @@ def load(path: PathLike, *, position_mode: str = "replace") -> Scene:
         The file is malformed; the message names the file, the line (BVH) or JSON pointer
         (glTF), what was found and what was expected.
     """
-    skel, clips, skins, warnings, source, frame_time, meshes = _marey.load_file(os.fspath(path), position_mode)
+    skel, clips, skins, warnings, source, frame_time, meshes, meshes_core = _marey.load_file(
+        os.fspath(path), position_mode
+    )
     skeleton = Skeleton(skel)
-    return Scene(
+    scene = Scene(
         skeleton,
         [Clip(c, skeleton) for c in clips],
         [Skin(s, skeleton) for s in skins],
@@ -597,6 +600,9 @@ def load(path: PathLike, *, position_mode: str = "replace") -> Scene:
         list(meshes),
         os.fspath(path),
     )
+    # What `surfaces` builds from: the meshes as read now, not the file again.
+    scene.__dict__["_meshes_core"] = meshes_core
+    return scene
 
 
 def save(

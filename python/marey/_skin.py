@@ -244,7 +244,7 @@ class Surface:
         )
 
 
-def load_surfaces(path: str, skeleton: Skeleton) -> list[Surface]:
-    """The drawn primitives of the file at ``path`` (a glTF file), over ``skeleton`` (the same
-    file's)."""
-    return [Surface(c, skeleton) for c in _marey.load_surfaces(path)]
+def surfaces_of(meshes: Any, skeleton: Skeleton) -> list[Surface]:
+    """The drawn primitives of a loaded file's ``meshes`` (``_marey.MeshesCore``), over
+    ``skeleton`` (the same file's)."""
+    return [Surface(c, skeleton) for c in _marey.surfaces_of(meshes)]

@@ -263,3 +263,21 @@ def test_candy_wrapper(tmp_path: pathlib.Path) -> None:
 def test_bvh_has_no_surfaces() -> None:
     scene = marey.load(need(DATA / "bvh" / "bvhio" / "example.bvh"))
     assert scene.surfaces == []
+
+
+def test_surfaces_come_from_the_file_as_loaded(tmp_path: pathlib.Path) -> None:
+    """``Scene.surfaces`` is built from what ``load`` read: the file may be gone or changed
+    since (it used to be parsed again on first use)."""
+    copy = tmp_path / "fox.glb"
+    copy.write_bytes(need(SKINNED[0]).read_bytes())
+    scene = marey.load(copy)
+    reference = marey.load(SKINNED[0]).surfaces
+    copy.write_bytes(b"not a glTF file any more")
+    (fox,) = scene.surfaces
+    copy.unlink()
+    assert scene.surfaces is scene.surfaces
+    np.testing.assert_array_equal(fox.positions, reference[0].positions)
+    np.testing.assert_array_equal(fox.weights, reference[0].weights)
+    # A scene built in memory has none.
+    built = marey.Scene(scene.skeleton, list(scene.clips), scene.skins)
+    assert built.surfaces == []

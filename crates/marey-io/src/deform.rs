@@ -83,13 +83,13 @@ impl Scene {
             let Some(mesh) = self.meshes.get(inst.mesh) else {
                 continue;
             };
-            let skin = inst.skin.and_then(|i| self.skins.get(i).map(|s| (i, s)));
             for (pi, p) in mesh.primitives.iter().enumerate() {
                 if p.vertex_count == 0 {
                     continue;
                 }
+                let skin = self.primitive_skin(inst, pi).map(|i| (i, &self.skins[i]));
                 let (placement, width, joints, weights) = match skin {
-                    Some((index, skin)) if p.is_skinned() => (
+                    Some((index, skin)) => (
                         Placement::Skinned {
                             index,
                             skin: skin.clone(),

@@ -16,8 +16,8 @@
 //!
 //! The skinned mesh node's own transform is **not** part of any of this: glTF 2.0 (§3.7.3.3,
 //! "Skins") says a skinned mesh is placed by its joints alone, and the node's transform is
-//! ignored. [`MeshInstance::skin`](crate::MeshInstance::skin) tells which rule applies;
-//! [`Scene::mesh_transform`](crate::Scene::mesh_transform) states it in code.
+//! ignored. [`Scene::primitive_skin`](crate::Scene::primitive_skin) tells which rule applies to a
+//! primitive; [`Scene::mesh_transform`](crate::Scene::mesh_transform) states it in code.
 
 /// How a primitive's vertices were assembled in the file (`mode`, glTF §3.7.2.1).
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq)]

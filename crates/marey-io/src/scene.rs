@@ -92,18 +92,38 @@ impl Scene {
         })
     }
 
-    /// The matrix that takes the vertices of `instance` (after skinning, for a skinned one) to
-    /// world space, given the world matrices `models` of every runtime joint (as
-    /// [`local_to_model`](marey::f64::anim::local_to_model) gives them, in runtime order).
+    /// The skin (index into [`Scene::skins`]) that deforms primitive `primitive` of `instance`:
+    /// the node's skin when the primitive has joint influences (`JOINTS_0`/`WEIGHTS_0`), else
+    /// none, and the primitive is moved rigidly by its node (a skinned node whose mesh has no
+    /// influences is reported by the loader). The one rule [`Scene::mesh_transform`] and
+    /// [`Scene::surfaces`] follow.
+    #[must_use]
+    pub fn primitive_skin(&self, instance: &MeshInstance, primitive: usize) -> Option<usize> {
+        let p = self.meshes.get(instance.mesh)?.primitives.get(primitive)?;
+        instance
+            .skin
+            .filter(|&s| s < self.skins.len() && p.is_skinned())
+    }
+
+    /// The matrix that takes the vertices of primitive `primitive` of `instance` (after
+    /// skinning, for a skinned one) to world space, given the world matrices `models` of every
+    /// runtime joint (as [`local_to_model`](marey::f64::anim::local_to_model) gives them, in
+    /// runtime order).
     ///
     /// This is where the glTF rule lives that **a skinned mesh ignores its node's transform**
     /// (glTF 2.0 §3.7.3.3: "only the joint transforms are applied to the skinned mesh; the
-    /// transform of the skinned mesh node MUST be ignored"): for a skinned instance it is the
-    /// identity, since skinning matrices `models[joint] * inverse_bind` already give world
-    /// space; otherwise it is the node's world matrix. `None` when `models` lacks the node.
+    /// transform of the skinned mesh node MUST be ignored"): for a primitive that
+    /// [`Scene::primitive_skin`] skins it is the identity, since skinning matrices
+    /// `models[joint] * inverse_bind` already give world space; otherwise it is the node's world
+    /// matrix. `None` when `models` lacks the node.
     #[must_use]
-    pub fn mesh_transform(&self, instance: &MeshInstance, models: &[Mat4]) -> Option<Mat4> {
-        if instance.skin.is_some() {
+    pub fn mesh_transform(
+        &self,
+        instance: &MeshInstance,
+        primitive: usize,
+        models: &[Mat4],
+    ) -> Option<Mat4> {
+        if self.primitive_skin(instance, primitive).is_some() {
             return Some(Mat4::IDENTITY);
         }
         let j = self.skeleton.from_raw_index(instance.node)?;

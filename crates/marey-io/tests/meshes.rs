@@ -419,9 +419,36 @@ fn strips_fans_lists_points_and_eight_influences() {
     // The skinned node's own transform is not the mesh's: identity for skinned instances.
     let models = vec![marey::f64::Mat4::from_translation(marey::f64::Vec3::X); 4];
     assert_eq!(
-        s.mesh_transform(&s.mesh_instances[0], &models),
+        s.mesh_transform(&s.mesh_instances[0], 0, &models),
         Some(marey::f64::Mat4::IDENTITY)
     );
+    // Primitives 2 and 3 have no influences: not skinned, moved by their node (joint 0 of the
+    // runtime order is node 0), by `mesh_transform` and `surfaces` alike.
+    let node = s.skeleton.from_raw_index(0).unwrap();
+    let mut models = vec![marey::f64::Mat4::IDENTITY; 4];
+    models[node] = marey::f64::Mat4::from_translation(marey::f64::Vec3::new(100.0, 0.0, 0.0));
+    let inst = &s.mesh_instances[0];
+    assert_eq!(s.primitive_skin(inst, 0), Some(0));
+    assert_eq!(s.primitive_skin(inst, 2), None);
+    assert_eq!(s.mesh_transform(inst, 2, &models), Some(models[node]));
+    for surface in s.surfaces().unwrap() {
+        let rigid =
+            matches!(surface.placement, marey_io::Placement::Rigid { joint } if joint == node);
+        assert_eq!(
+            rigid,
+            surface.primitive >= 2,
+            "primitive {}",
+            surface.primitive
+        );
+        assert_eq!(
+            s.mesh_transform(inst, surface.primitive, &models),
+            Some(if rigid {
+                models[node]
+            } else {
+                marey::f64::Mat4::IDENTITY
+            })
+        );
+    }
 }
 
 /// A change that breaks the document, and the JSON pointer the error must name.

@@ -795,6 +795,7 @@ type Loaded = (
     &'static str,
     Option<f64>,
     Vec<String>,
+    Option<crate::skin::MeshesCore>,
 );
 
 /// Reads a .bvh, .gltf or .glb file; `position_mode` ("replace" or "add") says how BVH
@@ -815,7 +816,7 @@ fn load_file(py: Python<'_>, path: std::path::PathBuf, position_mode: &str) -> P
         .extension()
         .and_then(|e| e.to_str())
         .is_some_and(|e| e.eq_ignore_ascii_case("bvh"));
-    let scene = py
+    let mut scene = py
         .detach(|| {
             if is_bvh {
                 marey_io::load_bvh(&path, mode)
@@ -824,11 +825,12 @@ fn load_file(py: Python<'_>, path: std::path::PathBuf, position_mode: &str) -> P
             }
         })
         .map_err(io_err)?;
+    let names = scene.meshes.iter().map(|m| m.name.clone()).collect();
+    let meshes = crate::skin::MeshesCore::take(&mut scene);
     let Scene {
         skeleton,
         clips,
         skins,
-        meshes,
         warnings,
         source,
         ..
@@ -844,7 +846,8 @@ fn load_file(py: Python<'_>, path: std::path::PathBuf, position_mode: &str) -> P
         warnings,
         kind,
         frame_time,
-        meshes.into_iter().map(|m| m.name).collect(),
+        names,
+        meshes,
     ))
 }
 

@@ -3,13 +3,14 @@
 //! (`python/marey/_skin.py`).
 //!
 //! One opaque class, `SurfaceCore`, holds a surface: the engine's validated mesh, its placement
-//! (a skin, or its node's world matrix) and the primitive's arrays as read from the file. Arrays
+//! (a skin, or its node's world matrix) and the primitive's arrays as read from the file;
+//! `MeshesCore` holds a loaded file's meshes until `Scene.surfaces` first asks for them. Arrays
 //! cross flat (1-D, C order) and are shaped by the Python layer; deformations fill preallocated
 //! `(F V, 3)` outputs with the GIL released, frames in parallel (the engine's `skin_frames`).
 
 use marey::f64::anim::Transform;
 use marey::f64::{Quat, Vec3};
-use marey_io::{Primitive, Surface};
+use marey_io::{Primitive, Scene, Surface};
 use numpy::{PyArray1, PyReadonlyArray1, PyReadonlyArray2, PyReadwriteArray2};
 use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
@@ -267,12 +268,40 @@ impl SurfaceCore {
     }
 }
 
-/// Every drawn primitive of a .gltf or .glb file, in node then primitive order; GIL released
-/// while reading.
+/// A loaded file's meshes with what placing them takes (the scene without its clips): the Python
+/// `Scene` keeps it so that `Scene.surfaces` is built, on first use, from the file as it was read.
+#[pyclass(module = "marey._marey", frozen)]
+pub struct MeshesCore {
+    scene: Scene,
+}
+
+impl MeshesCore {
+    /// The meshes of `scene`, when it has drawn ones (moved out; the skeleton and skins copied).
+    pub(crate) fn take(scene: &mut Scene) -> Option<MeshesCore> {
+        if scene.mesh_instances.is_empty() {
+            return None;
+        }
+        Some(MeshesCore {
+            scene: Scene {
+                skeleton: scene.skeleton.clone(),
+                clips: Vec::new(),
+                skins: scene.skins.clone(),
+                meshes: std::mem::take(&mut scene.meshes),
+                mesh_instances: std::mem::take(&mut scene.mesh_instances),
+                scenes: Vec::new(),
+                default_scene: 0,
+                warnings: Vec::new(),
+                source: scene.source.clone(),
+            },
+        })
+    }
+}
+
+/// Every drawn primitive of a loaded file, in node then primitive order; GIL released.
 #[pyfunction]
-fn load_surfaces(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Vec<SurfaceCore>> {
+fn surfaces_of(py: Python<'_>, meshes: &MeshesCore) -> PyResult<Vec<SurfaceCore>> {
+    let scene = &meshes.scene;
     py.detach(|| {
-        let scene = marey_io::load(&path)?;
         let surfaces = scene.surfaces()?;
         Ok(surfaces
             .into_iter()
@@ -293,6 +322,7 @@ fn load_surfaces(py: Python<'_>, path: std::path::PathBuf) -> PyResult<Vec<Surfa
 /// Adds the classes and functions of this file to the module.
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_class::<SurfaceCore>()?;
-    m.add_function(wrap_pyfunction!(load_surfaces, m)?)?;
+    m.add_class::<MeshesCore>()?;
+    m.add_function(wrap_pyfunction!(surfaces_of, m)?)?;
     Ok(())
 }
