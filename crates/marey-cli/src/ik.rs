@@ -25,39 +25,56 @@ use crate::{
     check_extension, check_time, io_error, load, pick_clip, pick_joint, user_error, Format,
 };
 
-/// The solvers of `marey ik --solver`.
-#[derive(Clone, Copy, Debug, PartialEq, Eq, ValueEnum)]
+/// The solvers of `marey ik --solver`: the two closed-form ones, then the engine's iterative
+/// solvers under their own names ([`Solver::ALL`], [`Solver::name`]).
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum IkSolver {
     /// Analytic two-bone (a chain of exactly 3 joints: start, mid, end).
     TwoBone,
     /// Aim (look-at): turns ROOT so that the direction to TIP (its +x axis when TIP is ROOT)
     /// points at the target; "error" is the angle left, radians.
     Aim,
-    /// Cyclic coordinate descent.
-    Ccd,
-    /// FABRIK (forward and backward reaching).
-    Fabrik,
-    /// Jacobian transpose.
-    JacobianTranspose,
-    /// Jacobian pseudo-inverse.
-    JacobianPinv,
-    /// Jacobian damped least squares (the default).
-    JacobianDls,
-    /// Selectively damped least squares.
-    JacobianSdls,
+    /// An iterative solver of the engine.
+    Iterative(Solver),
+}
+
+/// Every [`IkSolver`], for clap.
+const IK_SOLVERS: [IkSolver; 2 + Solver::ALL.len()] = {
+    let mut all = [IkSolver::TwoBone; 2 + Solver::ALL.len()];
+    all[1] = IkSolver::Aim;
+    let mut i = 0;
+    while i < Solver::ALL.len() {
+        all[2 + i] = IkSolver::Iterative(Solver::ALL[i]);
+        i += 1;
+    }
+    all
+};
+
+impl ValueEnum for IkSolver {
+    fn value_variants<'a>() -> &'a [Self] {
+        &IK_SOLVERS
+    }
+
+    fn to_possible_value(&self) -> Option<clap::builder::PossibleValue> {
+        use clap::builder::PossibleValue;
+        Some(match self {
+            IkSolver::TwoBone => PossibleValue::new("two-bone")
+                .help("Analytic two-bone (a chain of exactly 3 joints: start, mid, end)"),
+            IkSolver::Aim => PossibleValue::new("aim").help(
+                "Aim (look-at): turns ROOT so that the direction to TIP (its +x axis when TIP \
+                 is ROOT) points at the target; \"error\" is the angle left, radians",
+            ),
+            IkSolver::Iterative(s) => PossibleValue::new(s.name()).help(s.summary()),
+        })
+    }
 }
 
 impl IkSolver {
     fn iterative(self) -> Option<Solver> {
-        Some(match self {
-            IkSolver::TwoBone | IkSolver::Aim => return None,
-            IkSolver::Ccd => Solver::Ccd,
-            IkSolver::Fabrik => Solver::Fabrik,
-            IkSolver::JacobianTranspose => Solver::JacobianTranspose,
-            IkSolver::JacobianPinv => Solver::PseudoInverse,
-            IkSolver::JacobianDls => Solver::Dls,
-            IkSolver::JacobianSdls => Solver::Sdls,
-        })
+        match self {
+            IkSolver::Iterative(s) => Some(s),
+            IkSolver::TwoBone | IkSolver::Aim => None,
+        }
     }
 }
 
@@ -351,4 +368,21 @@ fn bake(
         eprintln!("marey: warning: {}", w.replace('\n', " "));
     }
     Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// `--solver` offers every solver of the engine under its name, and the two closed-form ones.
+    #[test]
+    fn every_engine_solver_is_offered() {
+        for s in Solver::ALL {
+            let v = IkSolver::from_str(s.name(), false).unwrap();
+            assert_eq!(v.iterative(), Some(s));
+        }
+        assert_eq!(IkSolver::from_str("aim", false), Ok(IkSolver::Aim));
+        assert_eq!(IkSolver::from_str("two-bone", false), Ok(IkSolver::TwoBone));
+        assert_eq!(IkSolver::value_variants().len(), 2 + Solver::ALL.len());
+    }
 }

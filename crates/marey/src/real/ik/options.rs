@@ -154,6 +154,19 @@ impl Solver {
         }
     }
 
+    /// One line on the method, for help texts.
+    #[must_use]
+    pub fn summary(self) -> &'static str {
+        match self {
+            Solver::Ccd => "Cyclic coordinate descent",
+            Solver::Fabrik => "FABRIK (forward and backward reaching)",
+            Solver::JacobianTranspose => "Jacobian transpose",
+            Solver::PseudoInverse => "Jacobian pseudo-inverse",
+            Solver::Dls => "Jacobian damped least squares",
+            Solver::Sdls => "Selectively damped least squares",
+        }
+    }
+
     /// The solver of a [`name`](Self::name).
     ///
     /// # Errors
