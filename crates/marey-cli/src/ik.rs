@@ -153,13 +153,12 @@ impl Problem {
     }
 }
 
-/// Solves the problem in `local` (in place, `world` its world matrices) for `target`.
+/// Solves the problem in `local` (in place) for `target`.
 fn solve_pose(
     sk: &Skeleton,
     problem: &Problem,
     target: Vec3,
     local: &mut [Transform],
-    world: &[Mat4],
     ws: &mut Workspace,
     out: &mut [Quat],
 ) -> marey::Result<Solved> {
@@ -171,26 +170,9 @@ fn solve_pose(
                 ..AimIk::new(target)
             };
             let r = job.solve(sk, chain, local, Mat4::IDENTITY, ws, out)?;
-            let j = chain.root();
-            let parent = sk.parent(j).map_or(Mat4::IDENTITY, |p| world[p]);
-            let w = parent
-                * Transform {
-                    rotation: out[0],
-                    ..local[j]
-                }
-                .to_mat4();
-            let (ray, to) = (
-                w.transform_vector3(job.forward),
-                target - w.w_axis.truncate(),
-            );
-            let error = if to.length_squared() == 0.0 {
-                0.0
-            } else {
-                ray.angle_between(to)
-            };
             Solved {
                 reached: r.reached,
-                error,
+                error: r.error,
                 iterations: 1,
             }
         }
@@ -261,7 +243,7 @@ pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
     }
     let mut ws = Workspace::default();
     let mut rot = vec![Quat::IDENTITY; chain.len()];
-    let solved = solve_pose(sk, &problem, target, &mut local, &world, &mut ws, &mut rot)
+    let solved = solve_pose(sk, &problem, target, &mut local, &mut ws, &mut rot)
         .map_err(|e| user_error(path, format!("solving: {e}")))?;
     let mut world = vec![Mat4::IDENTITY; sk.num_joints()];
     local_to_model(sk, &local, Mat4::IDENTITY, &mut world)

@@ -13,7 +13,7 @@
 //! `("free", [], "")`, `("hinge", [ax, ay, az, min, max], "")`, `("swing-twist", [ax, ay, az,
 //! swing, twist_min, twist_max], "")`, `("euler", [min0, min1, min2, max0, max1, max2], SEQ)`.
 
-use marey::f64::anim::{local_to_model, Clip, RawJoint, RawSkeleton, Skeleton, Transform};
+use marey::f64::anim::{Clip, RawJoint, RawSkeleton, Skeleton, Transform};
 use marey::f64::euler::EulerSequence;
 use marey::f64::ik::{
     self, AimIk, BakeGoal, BakeOptions, Chain, IkOptions, JointLimit, Solver, Target, TwoBoneIk,
@@ -145,7 +145,7 @@ impl Batch<'_> {
         &self,
         f: usize,
         ws: &mut Workspace,
-        (pose, models): (&mut Vec<Transform>, &mut Vec<Mat4>),
+        pose: &mut Vec<Transform>,
         out: &mut [Quat],
     ) -> marey::Result<Outcome> {
         let j = self.sk.num_joints();
@@ -191,12 +191,7 @@ impl Batch<'_> {
                     ..self.aim
                 };
                 let r = job.solve(self.sk, self.chain, pose, root, ws, out)?;
-                Ok((
-                    r.reached,
-                    aim_error(self.sk, pose, root, self.chain.root(), out[0], &job, models)?,
-                    0.0,
-                    1,
-                ))
+                Ok((r.reached, r.error, 0.0, 1))
             }
             Method::Iterative(solver) => {
                 let target = Target {
@@ -215,38 +210,6 @@ impl Batch<'_> {
             }
         }
     }
-}
-
-/// The angle (radians) between the aim ray of joint `j` with its new local rotation `r` (from
-/// `job.offset` along `job.forward`, in model space) and the direction from the ray's start to
-/// the target: what the Python face and the CLI report as an aim solve's `error`.
-fn aim_error(
-    sk: &Skeleton,
-    pose: &[Transform],
-    root: Mat4,
-    j: usize,
-    r: Quat,
-    job: &AimIk,
-    models: &mut Vec<Mat4>,
-) -> marey::Result<f64> {
-    models.resize(sk.num_joints(), Mat4::IDENTITY);
-    local_to_model(sk, pose, root, models)?;
-    let parent = sk.parent(j).map_or(root, |p| models[p]);
-    let local = Transform {
-        rotation: r,
-        ..pose[j]
-    };
-    let world = parent * local.to_mat4();
-    let from = world.transform_point3(job.offset);
-    let ray = world.transform_vector3(job.forward);
-    let to = job.target - from;
-    Ok(
-        if ray.length_squared() == 0.0 || to.length_squared() == 0.0 {
-            0.0
-        } else {
-            ray.angle_between(to)
-        },
-    )
 }
 
 /// Runs `work` on a pool of `threads` threads (0: rayon's global pool).
@@ -442,12 +405,9 @@ fn ik_solve(
             .zip(o_iter.par_iter_mut())
             .enumerate()
             .try_for_each_init(
-                || {
-                    let scratch = (Vec::new(), Vec::new());
-                    (Workspace::default(), scratch, vec![Quat::IDENTITY; n])
-                },
-                |(ws, (pose, models), out), (f, ((((rot, reached), error), rot_err), iters))| {
-                    let (a, b, c, d) = batch.one(f, ws, (pose, models), out).map_err(|e| (f, e))?;
+                || (Workspace::default(), Vec::new(), vec![Quat::IDENTITY; n]),
+                |(ws, pose, out), (f, ((((rot, reached), error), rot_err), iters))| {
+                    let (a, b, c, d) = batch.one(f, ws, pose, out).map_err(|e| (f, e))?;
                     for (o, q) in rot.iter_mut().zip(out.iter()) {
                         *o = q.to_array();
                     }

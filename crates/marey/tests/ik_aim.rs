@@ -224,12 +224,13 @@ fn target_too_close_and_weight() {
     let r = job(Vec3::ZERO).run(&m).unwrap();
     quat_eq(r.correction, Quat::IDENTITY, 2e-3);
     assert!(!r.reached);
-    for (weight, expected) in [
-        (1.0, rot(Vec3::Y, -FRAC_PI_2)),
-        (2.0, rot(Vec3::Y, -FRAC_PI_2)),
-        (0.5, rot(Vec3::Y, -FRAC_PI_4)),
-        (0.0, Quat::IDENTITY),
-        (-0.5, Quat::IDENTITY),
+    // The angle left: +x turned part of the way to +z.
+    for (weight, expected, left) in [
+        (1.0, rot(Vec3::Y, -FRAC_PI_2), 0.0),
+        (2.0, rot(Vec3::Y, -FRAC_PI_2), 0.0),
+        (0.5, rot(Vec3::Y, -FRAC_PI_4), FRAC_PI_4),
+        (0.0, Quat::IDENTITY, FRAC_PI_2),
+        (-0.5, Quat::IDENTITY, FRAC_PI_2),
     ] {
         let r = AimIk {
             weight,
@@ -238,6 +239,7 @@ fn target_too_close_and_weight() {
         .run(&m)
         .unwrap();
         quat_eq(r.correction, expected, 2e-3);
+        assert!((r.error - left).abs() < 1e-9, "{weight}: {}", r.error);
     }
 }
 
@@ -259,7 +261,10 @@ fn offset_ray_passes_through_the_target() {
         let origin = m.transform_point3(offset);
         let dir = m.transform_vector3(forward.normalize());
         let to = target - origin;
+        // (acos, as glam's angle_between, is good to about 1e-8 near 0.)
+        assert!((r.error - dir.angle_between(to)).abs() < 1e-7);
         if r.reached {
+            assert!(r.error < 1e-6, "{}", r.error);
             // On the ray: along the forward axis, no perpendicular part.
             assert!(to.dot(dir) >= -1e-9, "behind");
             assert!(
@@ -313,6 +318,7 @@ fn skeleton_solve_honours_the_limit() {
         )
         .unwrap();
     assert!(r.reached);
+    assert!(r.error < 1e-9, "{}", r.error);
     let dir = out[0] * Vec3::Z;
     assert!((dir - Vec3::new(1.0, 0.0, 1.0).normalize()).length() < 1e-9);
     let r = j
@@ -327,6 +333,13 @@ fn skeleton_solve_honours_the_limit() {
         .unwrap();
     assert!(!r.reached);
     assert!(cone.violation(&out).unwrap() < 1e-12);
+    // The head (at +y) aims along its limited +z: the angle to the target is what is left.
+    let left = (out[0] * Vec3::Z).angle_between(Vec3::new(1.0, 1.0, 1.0) - Vec3::Y);
+    assert!(
+        left > 0.1 && (r.error - left).abs() < 1e-9,
+        "{} {left}",
+        r.error
+    );
     assert!(j
         .solve(
             &skeleton,

@@ -45,6 +45,12 @@ pub struct AimResult {
     /// Whether the forward ray passes through the target (false when the target is inside the
     /// offset, at the joint, or when `weight < 1` or a limit stopped the joint).
     pub reached: bool,
+    /// The angle (radians) left between the forward ray (from `offset` along `forward`, in
+    /// model space, after the correction) and the direction from the ray's start to the
+    /// target; 0 when the target is at the ray's start. For [`AimIk::solve`], the ray of the
+    /// joint with its new local rotation; for [`AimIk::run`], of the joint's frame turned by
+    /// the correction (`joint * correction`).
+    pub error: Real,
 }
 
 impl Default for AimIk {
@@ -101,6 +107,7 @@ impl AimIk {
         let none = AimResult {
             correction: Quat::IDENTITY,
             reached: false,
+            error: self.error(joint),
         };
         let det = joint.determinant();
         if det.abs() < 1e-12 || !det.is_finite() {
@@ -131,9 +138,25 @@ impl AimIk {
         if weight < 1.0 {
             q = Quat::IDENTITY.slerp(q, weight);
         }
+        let correction = q.normalize();
         AimResult {
-            correction: q.normalize(),
+            correction,
             reached: inside >= 0.0 && weight >= 1.0,
+            error: self.error(&(*joint * Mat4::from_quat(correction))),
+        }
+    }
+
+    /// [`AimResult::error`] for the joint's model matrix `joint`.
+    fn error(&self, joint: &Mat4) -> Real {
+        let from = joint.transform_point3(self.offset);
+        let ray = joint.transform_vector3(self.forward);
+        let to = self.target - from;
+        if ray.length_squared() == 0.0 || to.length_squared() == 0.0 {
+            0.0
+        } else {
+            // atan2 of sine and cosine: exact near 0, where acos of the cosine loses half the
+            // digits.
+            ray.cross(to).length().atan2(ray.dot(to))
         }
     }
 
@@ -178,6 +201,11 @@ impl AimIk {
             result.reached = false;
         }
         out[0] = r;
+        let joint = Transform {
+            rotation: r,
+            ..ws.local[0]
+        };
+        result.error = self.error(&(ws.base * joint.to_mat4()));
         Ok(result)
     }
 }
