@@ -281,8 +281,13 @@ impl Surface {
                     value: t,
                 });
             }
-            local_to_model(skeleton, &pose, Mat4::IDENTITY, &mut models)?;
-            self.matrices(&models, &mut mats[f * j..][..j])?;
+            if clip.is_some() || f == 0 {
+                local_to_model(skeleton, &pose, Mat4::IDENTITY, &mut models)?;
+                self.matrices(&models, &mut mats[f * j..][..j])?;
+            } else {
+                // Without a clip every frame is the rest pose: the first frame's palette.
+                mats.copy_within(..j, f * j);
+            }
             self.morph_weights(clip, t, &mut weights[f * k..][..k])?;
         }
         let (mesh, method) = self.mesh_for(method)?;

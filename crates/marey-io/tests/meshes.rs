@@ -656,3 +656,60 @@ fn damaged_real_files_never_panic() {
         assert!(errors > 0);
     }
 }
+
+/// Without a clip every frame is the rest pose with the default weights: each frame of
+/// `deform_times` equals `deform_poses` of the rest pose, and a non-finite time is still an
+/// error naming its index.
+#[test]
+fn deform_without_a_clip_is_the_rest_pose_every_frame() {
+    let mut doc = hand_document();
+    doc["meshes"][0]["primitives"][2]["mode"] = json!(5);
+    let s = load_doc(&doc).unwrap();
+    let rest = s.skeleton.rest_pose();
+    for surf in s.surfaces().unwrap() {
+        let v = surf.mesh.num_vertices();
+        for method in [
+            marey::f64::deform::Method::Linear,
+            marey::f64::deform::Method::DualQuat,
+        ] {
+            let zero = marey::f64::Vec3::ZERO;
+            let mut frames = vec![zero; 3 * v];
+            surf.deform_times(
+                &s.skeleton,
+                None,
+                &[0.0, 1.0, 2.5],
+                method,
+                &mut frames,
+                &mut [],
+            )
+            .unwrap();
+            let mut one = vec![zero; v];
+            surf.deform_poses(&s.skeleton, rest, &[], method, &mut one, &mut [])
+                .unwrap();
+            for f in 0..3 {
+                assert_eq!(
+                    &frames[f * v..][..v],
+                    &one[..],
+                    "primitive {}",
+                    surf.primitive
+                );
+            }
+            let e = surf.deform_times(
+                &s.skeleton,
+                None,
+                &[0.0, f64::NAN],
+                method,
+                &mut frames[..2 * v],
+                &mut [],
+            );
+            assert!(matches!(
+                e,
+                Err(marey::Error::NonFinite {
+                    what: "times",
+                    index: 1,
+                    ..
+                })
+            ));
+        }
+    }
+}
