@@ -12,6 +12,7 @@ import base64
 import json
 import pathlib
 import threading
+import time
 
 import numpy as np
 import pytest
@@ -156,6 +157,32 @@ def test_errors() -> None:
         fox.deform(pose, morph_weights=np.zeros((2, 3)))
 
 
+def progress_during(call) -> int:
+    """How far a counting thread gets while ``call()`` runs on this thread. The counter gives
+    the GIL back at every step (``time.sleep(0)``), so it only counts while this thread does
+    not hold it: about nothing during a call that keeps the GIL, thousands during one that
+    releases it."""
+    count = [0]
+    stop = threading.Event()
+    started = threading.Event()
+
+    def counter() -> None:
+        started.set()
+        while not stop.is_set():
+            count[0] += 1
+            time.sleep(0)
+
+    t = threading.Thread(target=counter)
+    t.start()
+    started.wait()
+    before = count[0]
+    call()
+    during = count[0] - before
+    stop.set()
+    t.join()
+    return during
+
+
 def test_threads_release_the_gil() -> None:
     scene = marey.load(need(SKINNED[0]))
     fox = scene.surfaces[0]
@@ -171,6 +198,20 @@ def test_threads_release_the_gil() -> None:
     assert len(out) == 3
     for o in out:
         np.testing.assert_array_equal(o, want)
+    # The batch calls let other Python threads run: a counter thread advances during each.
+    # (Each call repeated for a run of about 0.1 s.)
+    many = np.linspace(0, walk.duration, 4000)
+    pose = walk.sample(many)
+    for name, call in [
+        ("Surface.deform", lambda: [fox.deform(walk, times) for _ in range(10)]),
+        ("Clip.sample", lambda: [walk.sample(many) for _ in range(30)]),
+        ("Skeleton.world_matrices", lambda: [scene.skeleton.world_matrices(pose) for _ in range(20)]),
+    ]:
+        assert progress_during(call) > 100, name
+    # The measure itself: a C call that keeps the GIL (sorting 2 million floats) lets it count
+    # next to nothing.
+    floats = list(np.random.default_rng(0).random(2_000_000))
+    assert progress_during(lambda: sorted(floats)) < 50
 
 
 # --- the candy wrapper ---------------------------------------------------------------------------
