@@ -141,16 +141,45 @@ fn fade_and_weight_blend_with_the_clip() {
         .position(|&t| (t - 0.3).abs() < 1e-9)
         .unwrap();
     assert!(baked.results[f].is_some() && !baked.results[f].unwrap().reached);
-    let half = BakeOptions {
-        weight: 0.5,
-        ..BakeOptions::default()
-    };
-    let baked = bake(&skeleton, &clip, &chain, &goal, &half).unwrap();
-    assert!(baked
-        .results
-        .iter()
-        .flatten()
-        .all(|r| !r.reached || r.error < 1e-9));
+    // Weight 0.5: every rotation of the chain halfway (slerp) between the clip's and the full
+    // solve's, on every frame of the plant; outside it, the clip's.
+    let [full, half] = [1.0, 0.5].map(|weight| {
+        let o = BakeOptions {
+            weight,
+            frame_rate: 10.0,
+            ..BakeOptions::default()
+        };
+        let b = bake(&skeleton, &clip, &chain, &goal, &o).unwrap();
+        let (c, _) = Clip::from_raw(&b.clip, &skeleton).unwrap();
+        (b, c)
+    });
+    let n = skeleton.num_joints();
+    let mut moved = 0;
+    for (f, &t) in half.0.times.iter().enumerate() {
+        assert_eq!(
+            half.0.results[f].is_some(),
+            (0.4..=0.6).contains(&t),
+            "t = {t}"
+        );
+        let [mut src, mut a, mut b] = [(); 3].map(|_| vec![Transform::IDENTITY; n]);
+        clip.sample(t, skeleton.rest_pose(), &mut src).unwrap();
+        full.1.sample(t, skeleton.rest_pose(), &mut a).unwrap();
+        half.1.sample(t, skeleton.rest_pose(), &mut b).unwrap();
+        for &j in chain.joints() {
+            let want = src[j].rotation.slerp(a[j].rotation, 0.5);
+            let d = want.dot(b[j].rotation).abs();
+            assert!(
+                d > 1.0 - 1e-12,
+                "t = {t}, joint {j}: {} vs {want}",
+                b[j].rotation
+            );
+            if src[j].rotation.angle_between(a[j].rotation) > 0.05 {
+                moved += 1;
+            }
+        }
+    }
+    // The full solve did move the chain (so halfway differs from both ends).
+    assert!(moved >= 3, "{moved}");
 }
 
 #[test]
