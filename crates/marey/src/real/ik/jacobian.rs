@@ -36,6 +36,10 @@ pub(crate) struct Scratch {
     v: Vec<Real>,
     tmp: Vec<Real>,
     delta: Vec<Real>,
+    /// Pseudo-inverse and SDLS: `v_i = Jᵀ u_i / σ_i` of the singular value at hand, and (SDLS)
+    /// `ρ_k = Σ_blocks |J_block,k|`, how far a unit turn of unknown `k` moves the effectors.
+    vk: Vec<Real>,
+    rho: Vec<Real>,
 }
 
 fn setup(ws: &mut Workspace) {
@@ -68,6 +72,8 @@ fn setup(ws: &mut Workspace) {
     s.v.resize(m * m, 0.0);
     s.tmp.resize(m.max(n), 0.0);
     s.delta.resize(n, 0.0);
+    s.vk.resize(n, 0.0);
+    s.rho.resize(n, 0.0);
 }
 
 /// The world axis of column `c` under the current model matrices (the sense of a hinge flips
@@ -224,6 +230,20 @@ fn step(ws: &mut Workspace, solver: Solver, lambda: Real) {
             let floor = top * 1e-10;
             s.delta.iter_mut().for_each(|d| *d = 0.0);
             let gamma_max = consts::FRAC_PI_4;
+            if solver == Solver::Sdls {
+                for k in 0..n {
+                    s.rho[k] = (0..m / 3)
+                        .map(|b| {
+                            Vec3::new(
+                                s.jac[(3 * b) * n + k],
+                                s.jac[(3 * b + 1) * n + k],
+                                s.jac[(3 * b + 2) * n + k],
+                            )
+                            .length()
+                        })
+                        .sum();
+                }
+            }
             for i in 0..m {
                 let l = s.a[i * m + i];
                 if l <= floor || l <= 0.0 {
@@ -248,20 +268,11 @@ fn step(ws: &mut Workspace, solver: Solver, lambda: Real) {
                 for k in 0..n {
                     let vk: Real =
                         (0..m).map(|r| s.jac[r * n + k] * s.tmp[r]).sum::<Real>() / sigma;
+                    s.vk[k] = vk;
                     let step = alpha / sigma * vk;
                     phi_max = phi_max.max(step.abs());
                     if solver == Solver::Sdls {
-                        let rho: Real = (0..m / 3)
-                            .map(|b| {
-                                Vec3::new(
-                                    s.jac[(3 * b) * n + k],
-                                    s.jac[(3 * b + 1) * n + k],
-                                    s.jac[(3 * b + 2) * n + k],
-                                )
-                                .length()
-                            })
-                            .sum();
-                        m_i += vk.abs() * rho;
+                        m_i += vk.abs() * s.rho[k];
                     }
                 }
                 let limit = if solver == Solver::Sdls {
@@ -277,9 +288,7 @@ fn step(ws: &mut Workspace, solver: Solver, lambda: Real) {
                     1.0
                 };
                 for k in 0..n {
-                    let vk: Real =
-                        (0..m).map(|r| s.jac[r * n + k] * s.tmp[r]).sum::<Real>() / sigma;
-                    s.delta[k] += scale * alpha / sigma * vk;
+                    s.delta[k] += scale * alpha / sigma * s.vk[k];
                 }
             }
             clamp_step(
