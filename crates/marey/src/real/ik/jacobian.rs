@@ -40,6 +40,8 @@ pub(crate) struct Scratch {
     /// `ρ_k = Σ_blocks |J_block,k|`, how far a unit turn of unknown `k` moves the effectors.
     vk: Vec<Real>,
     rho: Vec<Real>,
+    /// The world axis of every column under the current pose (shared by the row blocks).
+    axes: Vec<Vec3>,
 }
 
 fn setup(ws: &mut Workspace) {
@@ -74,6 +76,7 @@ fn setup(ws: &mut Workspace) {
     s.delta.resize(n, 0.0);
     s.vk.resize(n, 0.0);
     s.rho.resize(n, 0.0);
+    s.axes.resize(n, Vec3::ZERO);
 }
 
 /// The world axis of column `c` under the current model matrices (the sense of a hinge flips
@@ -121,13 +124,18 @@ fn residual(ws: &mut Workspace) -> Real {
 fn jacobian(ws: &mut Workspace) {
     let n = ws.scratch.cols.len();
     let nj = ws.joints.len();
+    // Each column's axis once, whatever the number of row blocks.
+    for j in 0..n {
+        let w = world_axis(ws, ws.scratch.cols[j]);
+        ws.scratch.axes[j] = w;
+    }
     for b in 0..ws.scratch.blocks.len() {
         let (e, rot, scale) = ws.scratch.blocks[b];
         let p = ws.effector_point(e);
         for j in 0..n {
             let c = ws.scratch.cols[j];
             let col = if ws.moves[e * nj + c.joint] {
-                let w = world_axis(ws, c);
+                let w = ws.scratch.axes[j];
                 if rot {
                     w * scale
                 } else {
