@@ -16,6 +16,7 @@
 //! Results are bit for bit those of evaluating each [`Track`] on its own with the formulas of
 //! [`sample`](super::sample).
 
+use super::super::super::Vec3Simd;
 use super::super::prelude::*;
 use super::slerp::{slerp_constants, slerp_weights4};
 use super::{Interpolation, Track};
@@ -48,7 +49,15 @@ pub(super) struct Lanes {
 #[derive(Clone, Debug, Default, PartialEq)]
 pub(super) struct Linear3 {
     pub joints: Vec<u32>,
-    pub values: Vec<Vec3>,
+    /// In SIMD registers' layout (`Vec3A` in `f32`): one multiply per term, lane-wise, so the
+    /// same bits as `Vec3`'s arithmetic.
+    pub values: Vec<Vec3Simd>,
+}
+
+/// A [`Vec3Simd`] as a `Vec3` (generic, as the conversion is the identity in `f64`).
+#[inline(always)]
+fn to_vec3<T: Into<Vec3>>(v: T) -> Vec3 {
+    v.into()
 }
 
 impl Linear3 {
@@ -58,7 +67,7 @@ impl Linear3 {
         Linear3 {
             joints: tracks.iter().map(|&(j, _)| j).collect(),
             values: (0..keys)
-                .flat_map(|k| tracks.iter().map(move |(_, t)| t.values[k]))
+                .flat_map(|k| tracks.iter().map(move |(_, t)| Vec3Simd::from(t.values[k])))
                 .collect(),
         }
     }
@@ -73,13 +82,13 @@ impl Linear3 {
         let v0 = &self.values[k * n..(k + 1) * n];
         if exact {
             for (&j, &v) in self.joints.iter().zip(v0) {
-                set(j as usize, v);
+                set(j as usize, to_vec3(v));
             }
             return;
         }
         let v1 = &self.values[(k + 1) * n..(k + 2) * n];
         for ((&j, &a), &b) in self.joints.iter().zip(v0).zip(v1) {
-            set(j as usize, a * (1.0 - s) + b * s);
+            set(j as usize, to_vec3(a * (1.0 - s) + b * s));
         }
     }
 }
