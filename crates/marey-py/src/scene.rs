@@ -329,7 +329,6 @@ impl SkeletonCore {
 }
 
 /// Checks the shapes of a batch FK call and returns the number of frames.
-#[allow(clippy::too_many_arguments)]
 fn fk_frames(
     joints: usize,
     rows_local: usize,

@@ -232,46 +232,37 @@ fn invalid_effector_sets() {
     let elbow = Chain::new(&s, 3, 4).unwrap();
     let options = IkOptions::default();
     let mut out = s.rest_pose().to_vec();
+    // The rest pose, no root, a fresh workspace.
+    let multi = |effectors: &[Effector<'_>],
+                 options: &IkOptions,
+                 out: &mut [Transform],
+                 results: &mut [IkResult]| {
+        solve_multi(
+            &s,
+            effectors,
+            s.rest_pose(),
+            Mat4::IDENTITY,
+            options,
+            &mut Workspace::default(),
+            out,
+            results,
+        )
+    };
+    let at = |chain, target: Vec3, weight| Effector {
+        chain,
+        target: Target::position(target),
+        weight,
+    };
     {
         // No effectors.
         let mut results: [IkResult; 0] = [];
-        assert!(solve_multi(
-            &s,
-            &[],
-            s.rest_pose(),
-            Mat4::IDENTITY,
-            &options,
-            &mut Workspace::default(),
-            &mut out,
-            &mut results
-        )
-        .is_err());
+        assert!(multi(&[], &options, &mut out, &mut results).is_err());
     }
     {
         // Different roots under a Jacobian solver.
-        let effectors = [
-            Effector {
-                chain: &l,
-                target: Target::position(Vec3::X),
-                weight: 1.0,
-            },
-            Effector {
-                chain: &elbow,
-                target: Target::position(Vec3::X),
-                weight: 1.0,
-            },
-        ];
+        let effectors = [at(&l, Vec3::X, 1.0), at(&elbow, Vec3::X, 1.0)];
         let mut results = [IkResult::default(); 2];
-        let e = solve_multi(
-            &s,
-            &effectors,
-            s.rest_pose(),
-            Mat4::IDENTITY,
-            &options,
-            &mut Workspace::default(),
-            &mut out,
-            &mut results,
-        );
+        let e = multi(&effectors, &options, &mut out, &mut results);
         assert!(
             matches!(
                 e,
@@ -285,23 +276,10 @@ fn invalid_effector_sets() {
     }
     {
         // Wrong results length.
-        let effectors = [Effector {
-            chain: &l,
-            target: Target::position(Vec3::X),
-            weight: 1.0,
-        }];
+        let effectors = [at(&l, Vec3::X, 1.0)];
         let mut results = [IkResult::default(); 2];
         assert!(matches!(
-            solve_multi(
-                &s,
-                &effectors,
-                s.rest_pose(),
-                Mat4::IDENTITY,
-                &options,
-                &mut Workspace::default(),
-                &mut out,
-                &mut results
-            ),
+            multi(&effectors, &options, &mut out, &mut results),
             Err(marey::Error::Length {
                 what: "results",
                 ..
@@ -316,31 +294,11 @@ fn invalid_effector_sets() {
             ..IkOptions::default()
         };
         for weight in [-1.0, f64::NAN, f64::INFINITY] {
-            let effectors = [
-                Effector {
-                    chain: &l,
-                    target: Target::position(Vec3::X),
-                    weight: 1.0,
-                },
-                Effector {
-                    chain: &l,
-                    target: Target::position(Vec3::Y),
-                    weight,
-                },
-            ];
+            let effectors = [at(&l, Vec3::X, 1.0), at(&l, Vec3::Y, weight)];
             let mut results = [IkResult::default(); 2];
             let three = Transform::from_trs(Vec3::ZERO, Quat::IDENTITY, Vec3::splat(3.0));
             let mut out = vec![three; s.num_joints()];
-            let e = solve_multi(
-                &s,
-                &effectors,
-                s.rest_pose(),
-                Mat4::IDENTITY,
-                &options,
-                &mut Workspace::default(),
-                &mut out,
-                &mut results,
-            );
+            let e = multi(&effectors, &options, &mut out, &mut results);
             match e {
                 Err(marey::Error::InvalidArgument {
                     what: "weight",

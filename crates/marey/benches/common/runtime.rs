@@ -33,14 +33,18 @@ pub fn per_frame(
     let duration = clip.duration();
     let step = 1.0 / 60.0;
     group.throughput(Throughput::Elements(j as u64));
+    // The next frame's pose in 60 Hz forward playback (the frame count goes on across benches).
     let mut frame = 0u32;
+    let mut next = |pose: &mut [Transform]| {
+        frame = frame.wrapping_add(1);
+        let t = play.clip_time(frame as f32 * step, duration);
+        clip.sample_forward(t, &mut cursor, sk.rest_pose(), pose)
+            .unwrap();
+    };
     group.bench_function(BenchmarkId::new("sample_forward+local_to_model", id), |b| {
         b.iter_custom(|iters| {
             timed(iters, || {
-                frame = frame.wrapping_add(1);
-                let t = play.clip_time(frame as f32 * step, duration);
-                clip.sample_forward(t, &mut cursor, sk.rest_pose(), &mut pose)
-                    .unwrap();
+                next(&mut pose);
                 local_to_model(sk, &pose, Mat4::IDENTITY, &mut models).unwrap();
                 black_box(&models);
             })
@@ -49,10 +53,7 @@ pub fn per_frame(
     group.bench_function(BenchmarkId::new("sample_forward", id), |b| {
         b.iter_custom(|iters| {
             timed(iters, || {
-                frame = frame.wrapping_add(1);
-                let t = play.clip_time(frame as f32 * step, duration);
-                clip.sample_forward(t, &mut cursor, sk.rest_pose(), &mut pose)
-                    .unwrap();
+                next(&mut pose);
                 black_box(&pose);
             })
         })

@@ -150,16 +150,15 @@ fn run(
     }
 }
 
-/// All joints of a pose, in the order of [`Skeleton::by_depth`].
+/// All joints of a pose (joint `i` is `local(i)`), in the order of [`Skeleton::by_depth`].
 #[inline(always)]
-fn run_all(skeleton: &Skeleton, local: &[Transform], root: Mat4, out: &mut [Mat4]) {
+fn run_all(skeleton: &Skeleton, local: impl Fn(usize) -> Transform, root: Mat4, out: &mut [Mat4]) {
     let order = skeleton.by_depth();
-    let (local, out) = (&local[..order.len()], &mut out[..order.len()]);
     run(
         skeleton.parents(),
-        |i| local[i],
+        local,
         root,
-        out,
+        &mut out[..order.len()],
         order.len(),
         |n| order[n] as usize,
     );
@@ -180,10 +179,7 @@ pub fn local_to_model_with(
     out: &mut [Mat4],
 ) -> Result<()> {
     check_len("out", out.len(), skeleton.num_joints(), false)?;
-    let order = skeleton.by_depth();
-    run(skeleton.parents(), local, root, out, order.len(), |n| {
-        order[n] as usize
-    });
+    run_all(skeleton, local, root, out);
     Ok(())
 }
 
@@ -206,7 +202,7 @@ pub fn local_to_model(
     check(skeleton, local, out)?;
     crate::simd::dispatch(
         #[inline(always)]
-        || run_all(skeleton, local, root, out),
+        || run_all(skeleton, |i| local[i], root, out),
     );
     Ok(())
 }
@@ -288,7 +284,7 @@ pub fn local_to_model_batch(
         let root = roots[if roots.len() == 1 { 0 } else { f }];
         crate::simd::dispatch(
             #[inline(always)]
-            || run_all(skeleton, l, root, o),
+            || run_all(skeleton, |i| l[i], root, o),
         );
     };
     #[cfg(feature = "parallel")]

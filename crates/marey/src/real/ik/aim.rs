@@ -100,15 +100,17 @@ impl AimIk {
     pub fn run(&self, joint: &Mat4) -> Result<AimResult> {
         let forward = self.check()?;
         check_finite("joint", &joint.to_cols_array())?;
-        Ok(self.run_unchecked(joint, forward))
+        let (correction, reached) = self.run_unchecked(joint, forward);
+        Ok(AimResult {
+            correction,
+            reached,
+            error: self.error(&(*joint * Mat4::from_quat(correction))),
+        })
     }
 
-    fn run_unchecked(&self, joint: &Mat4, a: Vec3) -> AimResult {
-        let none = AimResult {
-            correction: Quat::IDENTITY,
-            reached: false,
-            error: self.error(joint),
-        };
+    /// The correction, and whether the ray reaches the target.
+    fn run_unchecked(&self, joint: &Mat4, a: Vec3) -> (Quat, bool) {
+        let none = (Quat::IDENTITY, false);
         let det = joint.determinant();
         if det.abs() < 1e-12 || !det.is_finite() {
             return none;
@@ -138,12 +140,7 @@ impl AimIk {
         if weight < 1.0 {
             q = Quat::IDENTITY.slerp(q, weight);
         }
-        let correction = q.normalize();
-        AimResult {
-            correction,
-            reached: inside >= 0.0 && weight >= 1.0,
-            error: self.error(&(*joint * Mat4::from_quat(correction))),
-        }
+        (q.normalize(), inside >= 0.0 && weight >= 1.0)
     }
 
     /// [`AimResult::error`] for the joint's model matrix `joint`.
@@ -194,18 +191,21 @@ impl AimIk {
             pose,
             root,
         )?;
-        let mut result = self.run_unchecked(&ws.world[0], forward);
-        let wanted = (ws.local[0].rotation * result.correction).normalize();
+        let (correction, mut reached) = self.run_unchecked(&ws.world[0], forward);
+        let wanted = (ws.local[0].rotation * correction).normalize();
         let r = ws.project(0, wanted);
         if super::limits::angle_between(r, wanted) > 1e-6 {
-            result.reached = false;
+            reached = false;
         }
         out[0] = r;
         let joint = Transform {
             rotation: r,
             ..ws.local[0]
         };
-        result.error = self.error(&(ws.base * joint.to_mat4()));
-        Ok(result)
+        Ok(AimResult {
+            correction,
+            reached,
+            error: self.error(&(ws.base * joint.to_mat4())),
+        })
     }
 }
