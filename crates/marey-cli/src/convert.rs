@@ -4,18 +4,32 @@ use std::path::Path;
 
 use anyhow::Result;
 
-use crate::{check_extension, frame_time, io_error, load, pick_clip};
+use crate::{check_extension, frame_time, io_error, load, pick_clip, user_error};
 
 /// Runs `marey convert`: reads `input`, writes `output` (format by extension, atomically),
-/// resampled every `1 / fps` seconds when asked; warnings go to stderr.
-pub fn run(input: &Path, output: &Path, fps: Option<f64>, clip: Option<&str>) -> Result<()> {
+/// resampled every `1 / fps` seconds when asked; warnings go to stderr. Writing over the input
+/// is refused unless `force`.
+pub fn run(
+    input: &Path,
+    output: &Path,
+    fps: Option<f64>,
+    clip: Option<&str>,
+    force: bool,
+) -> Result<()> {
     let ext = check_extension(output, &["bvh", "gltf", "glb"])?;
+    if !force && marey_io::same_file(input, output) {
+        return Err(user_error(
+            output,
+            "is the input file: refusing to overwrite it (add --force to replace it)",
+        ));
+    }
     let frame_time = frame_time(input, fps)?;
     let scene = load(input)?;
     let clip = pick_clip(&scene, input, clip)?.unwrap_or(0);
     let options = marey_io::SaveOptions {
         clip,
         frame_time,
+        overwrite_source: force,
         ..Default::default()
     };
     let mut warnings = scene.warnings.clone();

@@ -91,6 +91,9 @@ enum Command {
         /// For BVH output, which holds one clip: the clip by name or index (default the first).
         #[arg(long, value_name = "NAME|INDEX")]
         clip: Option<String>,
+        /// Allow OUT to be the input file itself (replaced atomically).
+        #[arg(long)]
+        force: bool,
     },
     /// World positions of every joint on every frame of a clip, to .npy (float64, shape
     /// (frames, joints, 3), joints in node-index order), .csv or .json.
@@ -292,7 +295,8 @@ fn run(command: Command) -> anyhow::Result<()> {
             output,
             fps,
             clip,
-        } => convert::run(&input, &output, fps, clip.as_deref()),
+            force,
+        } => convert::run(&input, &output, fps, clip.as_deref(), force),
         Command::Fk {
             file,
             clip,

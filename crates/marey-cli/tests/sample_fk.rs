@@ -306,7 +306,8 @@ fn convert_bvh_glb_bvh_round_trip() {
             .collect()
     };
     assert_eq!(names(&sa), names(&sb));
-    // Resampling on request: 10 fps over walk01's 4.17 s gives 42 frames.
+    // Resampling on request: 10 fps over walk01's 4.17 s gives 42 whole frames (0 to 4.1 s) and
+    // a 43rd holding the clip's end (BVH frames are evenly spaced, so it is at 4.2 s).
     let slow = dir.join("slow.bvh");
     ok(&[
         "convert",
@@ -316,7 +317,7 @@ fn convert_bvh_glb_bvh_round_trip() {
         "10",
     ]);
     let s = fk_npy(&slow, &dir, "s.npy", &[]);
-    assert_eq!(s.shape[0], 42);
+    assert_eq!(s.shape[0], 43);
     // The glTF text form also works.
     let gltf = dir.join("walk.gltf");
     ok(&["convert", bvh.to_str().unwrap(), gltf.to_str().unwrap()]);

@@ -95,6 +95,7 @@ pub fn scene_from_bvh(bvh: &Bvh, name: &str, mode: PositionMode, path: &Path) ->
         source: Source::Bvh {
             frame_time: bvh.frame_time,
         },
+        document: None,
     })
 }
 
@@ -163,14 +164,54 @@ pub fn natural_frame_time(scene: &Scene, clip: &Clip) -> f64 {
     }
 }
 
-/// The frame times `0, dt, 2 dt, ...` covering `[0, duration]`; a last frame within a thousandth
-/// of a frame past the end is included (durations stored as f32 fall a little short).
-fn frame_times(duration: f64, dt: f64) -> Vec<f64> {
-    let n = ((duration / dt) + 1e-3).floor() as usize + 1;
-    (0..n).map(|f| f as f64 * dt).collect()
+/// The frame times of a clip of `duration` seconds sampled every `frame_time` seconds: `i / fps`
+/// for `i = 0, 1, ...` (`fps = 1 / frame_time`, snapped to a whole number within 1e-9, so that
+/// 10 fps gives 0.6, not 0.6000000000000001), and the clip's end as the last frame: a grid time
+/// within a thousandth of a frame of the end (durations stored in f32 fall a little short or
+/// long) is replaced by the end itself, otherwise the end is added after the last whole frame.
+/// So the frames never cut the end off, and no two of them are closer than a thousandth of a
+/// frame (nor equal in single precision, for any frame rate up to a million).
+///
+/// # Errors
+/// [`Error::Unsupported`] naming `path` for a frame time that is not positive and finite, a
+/// duration that is negative or not finite, or more than ten million frames.
+pub fn frame_times(duration: f64, frame_time: f64, path: &Path) -> Result<Vec<f64>> {
+    if !(frame_time > 0.0 && frame_time.is_finite()) {
+        return Err(Error::unsupported(
+            path,
+            format!("frame time {frame_time}: expected > 0"),
+        ));
+    }
+    if !(duration >= 0.0 && duration.is_finite()) {
+        return Err(Error::unsupported(
+            path,
+            format!("clip duration {duration}: expected a finite time >= 0"),
+        ));
+    }
+    let fps = 1.0 / frame_time;
+    let fps = if (fps - fps.round()).abs() <= 1e-9 * fps {
+        fps.round()
+    } else {
+        fps
+    };
+    let frames = duration * fps;
+    if frames > 1e7 {
+        return Err(Error::unsupported(
+            path,
+            format!("{} frames is too many", frames.ceil() + 1.0),
+        ));
+    }
+    let n = (frames + 1e-3).floor() as usize;
+    let mut times: Vec<f64> = (0..=n).map(|i| i as f64 / fps).collect();
+    if (frames - n as f64).abs() <= 1e-3 {
+        times[n] = duration;
+    } else {
+        times.push(duration);
+    }
+    Ok(times)
 }
 
-/// `clip` sampled every `frame_time` seconds over `[0, duration]`: poses frame-major
+/// `clip` sampled at [`frame_times`] (every `frame_time` seconds, and its end): poses frame-major
 /// (`[frame * joints + joint]`, runtime joint order).
 ///
 /// # Errors
@@ -181,19 +222,7 @@ pub fn sample_frames(
     frame_time: f64,
     path: &Path,
 ) -> Result<(Vec<f64>, Vec<Transform>)> {
-    if !(frame_time > 0.0 && frame_time.is_finite()) {
-        return Err(Error::unsupported(
-            path,
-            format!("frame time {frame_time}: expected > 0"),
-        ));
-    }
-    let times = frame_times(clip.duration(), frame_time);
-    if times.len() > 10_000_000 {
-        return Err(Error::unsupported(
-            path,
-            format!("{} frames is too many", times.len()),
-        ));
-    }
+    let times = frame_times(clip.duration(), frame_time, path)?;
     let mut poses = vec![Transform::IDENTITY; times.len() * skeleton.num_joints()];
     clip.sample_many(&times, skeleton.rest_pose(), &mut poses)
         .map_err(|e| Error::engine(path, format!("sampling clip {:?}", clip.name()), e))?;
@@ -336,28 +365,77 @@ pub struct SaveOptions {
     pub bvh_layout: BvhLayout,
     /// glTF options.
     pub gltf: GltfWriteOptions,
+    /// Allow writing over the file the scene was read from (refused by default, so that a typo
+    /// never destroys the input; the write is atomic either way).
+    pub overwrite_source: bool,
+}
+
+/// Whether `a` and `b` name the same file (the same path once resolved; `b` may not exist yet).
+#[must_use]
+pub fn same_file(a: &Path, b: &Path) -> bool {
+    let resolve = |p: &Path| {
+        p.canonicalize().ok().or_else(|| {
+            let dir = match p.parent() {
+                Some(d) if !d.as_os_str().is_empty() => d,
+                _ => Path::new("."),
+            };
+            Some(dir.canonicalize().ok()?.join(p.file_name()?))
+        })
+    };
+    match (resolve(a), resolve(b)) {
+        (Some(x), Some(y)) => x == y,
+        _ => false,
+    }
 }
 
 /// Writes `scene` to `path`, the format chosen by the extension (`.bvh`, `.gltf`, `.glb`), every
 /// file atomically. Returns the warnings (what the format could not hold).
 ///
+/// A scene read from glTF is written back to glTF from its [`Scene::document`]: meshes,
+/// materials, textures, skins, cameras, extras and extensions are kept as they were, the
+/// animations are the scene's clips, and rest poses are the skeleton's (see
+/// [`GltfDocument`](crate::gltf::GltfDocument)). When the skeleton is no longer the file's (other
+/// nodes or skin joints), a fresh document of the skeleton, clips and skins is written, with a
+/// warning. BVH output warns about the meshes and skins it cannot hold.
+///
 /// # Errors
-/// [`Error::Unsupported`] for another extension or what the format cannot hold; I/O errors.
+/// [`Error::Unsupported`] for another extension, what the format cannot hold, or a destination
+/// that is the file the scene was read from (unless [`SaveOptions::overwrite_source`]); I/O
+/// errors.
 pub fn save(path: impl AsRef<Path>, scene: &Scene, options: &SaveOptions) -> Result<Vec<String>> {
     let path = path.as_ref();
     let ext = path
         .extension()
         .and_then(|e| e.to_str())
         .map(str::to_ascii_lowercase);
+    if let Some(doc) = &scene.document {
+        if !options.overwrite_source && same_file(doc.path(), path) {
+            return Err(Error::unsupported(
+                path,
+                "is the file the scene was read from: refusing to overwrite it (write \
+                 elsewhere, or ask for it: --force, overwrite=True)",
+            ));
+        }
+    }
     match ext.as_deref() {
         Some("bvh") => {
-            let (bvh, w) = bvh_from_scene(
+            let (bvh, mut w) = bvh_from_scene(
                 scene,
                 options.clip,
                 options.frame_time,
                 &options.bvh_layout,
                 path,
             )?;
+            let plural =
+                |n: usize, one: &str| format!("{n} {one}{}", if n == 1 { "" } else { "s" });
+            if !scene.meshes.is_empty() || !scene.skins.is_empty() {
+                w.push(format!(
+                    "{}: BVH holds a skeleton and one clip only: {} and {} not written",
+                    path.display(),
+                    plural(scene.meshes.len(), "mesh"),
+                    plural(scene.skins.len(), "skin")
+                ));
+            }
             bvh.write(path)?;
             Ok(w)
         }
@@ -370,7 +448,29 @@ pub fn save(path: impl AsRef<Path>, scene: &Scene, options: &SaveOptions) -> Res
                     .collect::<Result<Vec<_>>>()?,
                 None => scene.clips.clone(),
             };
-            crate::gltf::save_gltf(path, &scene.skeleton, &clips, &scene.skins, &options.gltf)
+            let mut warnings = Vec::new();
+            if let Some(doc) = &scene.document {
+                match crate::gltf::rebuild(doc, &scene.skeleton, &clips, &scene.skins)? {
+                    Ok((json, bin, w)) => {
+                        crate::gltf::write_document(path, json, bin, &options.gltf)?;
+                        return Ok(w);
+                    }
+                    Err(why) => warnings.push(format!(
+                        "{}: the skeleton is not {}'s any more ({why}): its meshes, materials \
+                         and extras are not written",
+                        path.display(),
+                        doc.path().display()
+                    )),
+                }
+            }
+            warnings.extend(crate::gltf::save_gltf(
+                path,
+                &scene.skeleton,
+                &clips,
+                &scene.skins,
+                &options.gltf,
+            )?);
+            Ok(warnings)
         }
         _ => Err(Error::unsupported(
             path,

@@ -43,11 +43,15 @@ use std::path::Path;
 
 pub use atomic::write_atomic;
 pub use bvh::{Bvh, BvhJoint, BvhJointSpec, BvhLayout, Channel, PositionChannels, PositionMode};
-pub use convert::{bvh_from_scene, convert, load_bvh, resample, save, scene_from_bvh, SaveOptions};
+pub use convert::{
+    bvh_from_scene, convert, frame_times, load_bvh, resample, same_file, save, scene_from_bvh,
+    SaveOptions,
+};
 pub use deform::{method_from_name, Placement, Surface, METHOD_NAMES};
 pub use error::{Error, Result};
 pub use gltf::{
-    load_gltf, load_gltf_bytes, save_gltf, static_meshes_to_glb, GltfWriteOptions, StaticMesh,
+    load_gltf, load_gltf_bytes, save_gltf, static_meshes_to_glb, GltfDocument, GltfWriteOptions,
+    StaticMesh,
 };
 pub use mesh::{Influences, Mesh, MorphTarget, Primitive, Topology, WEIGHT_SUM_TOLERANCE};
 pub use scene::{MeshInstance, Scene, SceneRoots, Source};

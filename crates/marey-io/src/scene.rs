@@ -66,6 +66,10 @@ pub struct Scene {
     pub warnings: Vec<String>,
     /// The format it came from.
     pub source: Source,
+    /// The glTF document as read (its JSON and binary data), when the scene came from a glTF
+    /// file: [`save`](crate::save) to glTF writes it back with only the animations (and any
+    /// changed rest poses) replaced, so meshes, materials, textures, skins and extras are kept.
+    pub document: Option<std::sync::Arc<crate::gltf::GltfDocument>>,
 }
 
 impl Scene {

@@ -9,7 +9,7 @@ use marey::f64::anim::{local_to_model, Clip, Skeleton, Transform};
 use marey::f64::Mat4;
 use marey_io::{GltfWriteOptions, SaveOptions, Scene};
 
-use common::{validate, validator};
+use common::{validate, validate_like, validator};
 
 fn world(skeleton: &Skeleton, clip: &Clip, t: f64) -> Vec<Mat4> {
     let n = skeleton.num_joints();
@@ -93,7 +93,11 @@ fn writes_valid_gltf_that_reads_back() {
             });
             same_motion(&expect, &back, &out.display().to_string());
             if let Some(script) = &v {
-                validate(script, &out);
+                if src.ends_with(".bvh") {
+                    validate(script, &out);
+                } else {
+                    validate_like(script, &out, &data.join(src));
+                }
             }
         }
     }
@@ -158,8 +162,19 @@ fn bvh_gltf_bvh_conversion() {
     let j = (0..c.skeleton.num_joints())
         .find(|&j| c.clips[0].rotation(j).is_some())
         .unwrap();
-    let keys = c.clips[0].rotation(j).unwrap().times().len();
-    assert_eq!(keys, (fa.duration() * 30.0 + 1e-3).floor() as usize + 1);
+    // Every 1/30 s, and the clip's end as the last key (22.925 s, not 22.9 s).
+    let times = c.clips[0].rotation(j).unwrap().times();
+    let whole = (fa.duration() * 30.0 + 1e-3).floor() as usize;
+    assert_eq!(times.len(), whole + 2);
+    assert_eq!(times[whole], f64::from((whole as f64 / 30.0) as f32));
+    assert_eq!(
+        *times.last().unwrap(),
+        f64::from(a.clips[0].duration() as f32)
+    );
+    assert_eq!(
+        c.clips[0].duration(),
+        f64::from(a.clips[0].duration() as f32)
+    );
 }
 
 #[test]

@@ -915,6 +915,7 @@ fn save_file(
             Some(frame_time) => Source::Bvh { frame_time },
             None => Source::Gltf,
         },
+        document: None,
     };
     let options = SaveOptions {
         clip,
@@ -924,6 +925,7 @@ fn save_file(
             positions,
         },
         gltf: GltfWriteOptions { embed },
+        overwrite_source: false,
     };
     py.detach(|| marey_io::save(&path, &scene, &options))
         .map_err(io_err)

@@ -292,6 +292,7 @@ impl MeshesCore {
                 default_scene: 0,
                 warnings: Vec::new(),
                 source: scene.source.clone(),
+                document: scene.document.clone(),
             },
         })
     }

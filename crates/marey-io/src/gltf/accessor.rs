@@ -35,57 +35,13 @@ impl<'a> Buffers<'a> {
             return Err(Error::gltf(self.path, ptr, "no such buffer"));
         };
         if self.loaded[i].is_none() {
-            let data =
-                match &buf.uri {
-                    None => match (i, self.glb_bin) {
-                        (0, Some(bin)) => bin.to_vec(),
-                        _ => return Err(Error::gltf(
-                            self.path,
-                            ptr,
-                            "buffer without `uri` (only the first buffer of a .glb may omit it)",
-                        )),
-                    },
-                    Some(uri) if uri.starts_with("data:") => {
-                        let Some(comma) = uri.find(',') else {
-                            return Err(Error::gltf(
-                                self.path,
-                                ptr + "/uri",
-                                "data URI without a comma",
-                            ));
-                        };
-                        let (head, body) = (&uri[5..comma], &uri[comma + 1..]);
-                        if head.ends_with(";base64") {
-                            crate::base64::decode(body.as_bytes()).map_err(|k| {
-                                Error::gltf(
-                                    self.path,
-                                    format!("{ptr}/uri"),
-                                    format!("invalid base64 at character {} of the data", k + 1),
-                                )
-                            })?
-                        } else {
-                            crate::base64::percent_decode(body).into_bytes()
-                        }
-                    }
-                    Some(uri) => {
-                        let rel = crate::base64::percent_decode(uri);
-                        let file = self.path.parent().unwrap_or(Path::new(".")).join(&rel);
-                        std::fs::read(&file).map_err(|e| {
-                            Error::gltf(
-                                self.path,
-                                format!("{ptr}/uri"),
-                                format!("cannot read buffer file {}: {e}", file.display()),
-                            )
-                        })?
-                    }
-                };
-            let need = buf.byte_length.0;
-            if (data.len() as u64) < need {
-                return Err(Error::gltf(
-                    self.path,
-                    format!("{ptr}/byteLength"),
-                    format!("byteLength is {need} but the data has {} bytes", data.len()),
-                ));
-            }
+            let data = buffer_bytes(
+                self.path,
+                i,
+                buf.uri.as_deref(),
+                buf.byte_length.0,
+                self.glb_bin,
+            )?;
             self.loaded[i] = Some(data);
         }
         Ok(self.loaded[i].as_deref().unwrap_or(&[]))
@@ -353,4 +309,66 @@ pub(crate) fn read(
         }
     }
     Ok((Data { values }, t, ct))
+}
+
+/// The bytes of buffer `i` (at least `byte_length` of them): the GLB's BIN chunk for a first
+/// buffer without `uri`, a data URI decoded, or a file beside `path` (the document).
+pub(crate) fn buffer_bytes(
+    path: &Path,
+    i: usize,
+    uri: Option<&str>,
+    byte_length: u64,
+    glb_bin: Option<&[u8]>,
+) -> Result<Vec<u8>> {
+    let ptr = format!("/buffers/{i}");
+    let data = match uri {
+        None => match (i, glb_bin) {
+            (0, Some(bin)) => bin.to_vec(),
+            _ => {
+                return Err(Error::gltf(
+                    path,
+                    ptr,
+                    "buffer without `uri` (only the first buffer of a .glb may omit it)",
+                ))
+            }
+        },
+        Some(uri) if uri.starts_with("data:") => {
+            let Some(comma) = uri.find(',') else {
+                return Err(Error::gltf(path, ptr + "/uri", "data URI without a comma"));
+            };
+            let (head, body) = (&uri[5..comma], &uri[comma + 1..]);
+            if head.ends_with(";base64") {
+                crate::base64::decode(body.as_bytes()).map_err(|k| {
+                    Error::gltf(
+                        path,
+                        format!("{ptr}/uri"),
+                        format!("invalid base64 at character {} of the data", k + 1),
+                    )
+                })?
+            } else {
+                crate::base64::percent_decode(body).into_bytes()
+            }
+        }
+        Some(uri) => {
+            let rel = crate::base64::percent_decode(uri);
+            let file = path.parent().unwrap_or(Path::new(".")).join(&rel);
+            std::fs::read(&file).map_err(|e| {
+                Error::gltf(
+                    path,
+                    format!("{ptr}/uri"),
+                    format!("cannot read buffer file {}: {e}", file.display()),
+                )
+            })?
+        }
+    };
+    let need = byte_length;
+    if (data.len() as u64) < need {
+        return Err(Error::gltf(
+            path,
+            format!("{ptr}/byteLength"),
+            format!("byteLength is {need} but the data has {} bytes", data.len()),
+        ));
+    }
+
+    Ok(data)
 }

@@ -32,6 +32,7 @@
 //! glTF-Validator accepts without errors.
 
 mod accessor;
+mod document;
 mod mesh;
 mod mesh_write;
 mod read;
@@ -42,7 +43,10 @@ use std::path::Path;
 use crate::error::Result;
 use crate::scene::Scene;
 
+pub(crate) use document::rebuild;
+pub use document::GltfDocument;
 pub use mesh_write::{static_meshes_to_glb, StaticMesh};
+pub(crate) use write::write_document;
 pub use write::{save_gltf, to_glb, GltfWriteOptions};
 
 /// Reads a glTF 2.0 file (`.gltf` or `.glb`, told apart by content) into a [`Scene`].

@@ -633,6 +633,9 @@ pub(crate) fn load_bytes(bytes: &[u8], path: &Path) -> Result<Scene> {
         scenes,
         warnings,
         source: Source::Gltf,
+        document: Some(std::sync::Arc::new(super::GltfDocument::new(
+            path, json_bytes, bin,
+        ))),
     })
 }
 

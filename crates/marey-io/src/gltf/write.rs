@@ -16,29 +16,41 @@ pub struct GltfWriteOptions {
     pub embed: bool,
 }
 
-/// The document being built: JSON arrays and the one binary buffer.
-struct Builder {
-    bin: Vec<u8>,
-    views: Vec<Value>,
-    accessors: Vec<Value>,
+/// The document being built: JSON arrays and the one binary buffer (buffer 0).
+pub(super) struct Builder {
+    pub(super) bin: Vec<u8>,
+    pub(super) views: Vec<Value>,
+    pub(super) accessors: Vec<Value>,
 }
 
 impl Builder {
-    /// Appends `values` (f32) as one buffer view and one FLOAT accessor of `ty`; min/max when
-    /// asked (animation inputs must have them).
-    fn accessor(&mut self, values: &[f32], ty: &str, comps: usize, minmax: bool) -> usize {
-        while self.bin.len() & 3 != 0 {
+    /// Appends `bytes` as one buffer view (no target) starting at an offset congruent to `align`
+    /// modulo 4 (a copied view keeps its old offset's alignment); returns the view's index.
+    pub(super) fn view(&mut self, bytes: &[u8], align: usize) -> usize {
+        while self.bin.len() % 4 != align % 4 {
             self.bin.push(0);
         }
         let offset = self.bin.len();
-        for v in values {
-            self.bin.extend_from_slice(&v.to_le_bytes());
-        }
+        self.bin.extend_from_slice(bytes);
         self.views.push(json!({
             "buffer": 0,
             "byteOffset": offset,
-            "byteLength": values.len() * 4,
+            "byteLength": bytes.len(),
         }));
+        self.views.len() - 1
+    }
+
+    /// Appends `values` (f32) as one buffer view and one FLOAT accessor of `ty`; min/max when
+    /// asked (animation inputs must have them).
+    pub(super) fn accessor(
+        &mut self,
+        values: &[f32],
+        ty: &str,
+        comps: usize,
+        minmax: bool,
+    ) -> usize {
+        let bytes: Vec<u8> = values.iter().flat_map(|v| v.to_le_bytes()).collect();
+        self.view(&bytes, 0);
         let mut a = Map::new();
         a.insert("bufferView".into(), json!(self.views.len() - 1));
         a.insert("componentType".into(), json!(5126));
@@ -94,7 +106,7 @@ fn times_f32(times: &[f64], what: &str) -> std::result::Result<Vec<f32>, String>
 
 /// The JSON document and binary buffer of a skeleton, its clips and skins. Node `i` of the file is
 /// raw joint `i` of `skeleton` (so a skeleton read from glTF keeps its node indices). Returns the
-/// warnings (morph weight tracks are not written: marey writes no meshes).
+/// warnings (morph weight tracks are not written: there are no meshes for them).
 fn build(
     skeleton: &Skeleton,
     clips: &[Clip],
@@ -155,104 +167,7 @@ fn build(
         .map(|j| skeleton.raw_index(j))
         .collect();
 
-    let mut animations = Vec::new();
-    for (ci, clip) in clips.iter().enumerate() {
-        let mut samplers = Vec::new();
-        let mut channels = Vec::new();
-        let what = format!("clip {ci} ({:?})", clip.name());
-        let mut add = |b: &mut Builder,
-                       times: &[f64],
-                       values: Vec<f32>,
-                       ty: &str,
-                       comps: usize,
-                       ip: Interpolation,
-                       node: usize,
-                       target: &str|
-         -> Result<()> {
-            let t = times_f32(times, &what).map_err(|m| Error::unsupported(path, m))?;
-            let input = b.accessor(&t, "SCALAR", 1, true);
-            let output = b.accessor(&values, ty, comps, false);
-            samplers
-                .push(json!({"input": input, "output": output, "interpolation": interp_name(ip)}));
-            channels.push(
-                json!({"sampler": samplers.len() - 1, "target": {"node": node, "path": target}}),
-            );
-            Ok(())
-        };
-        for j in 0..clip.num_joints().min(n) {
-            let node = skeleton.raw_index(j);
-            if let Some(tr) = clip.translation(j) {
-                add(
-                    &mut b,
-                    tr.times(),
-                    vec3s(tr),
-                    "VEC3",
-                    3,
-                    tr.interpolation(),
-                    node,
-                    "translation",
-                )?;
-            }
-            if let Some(tr) = clip.rotation(j) {
-                let per = tr.interpolation().values_per_key();
-                let vals: Vec<f32> = tr
-                    .values()
-                    .iter()
-                    .enumerate()
-                    .flat_map(|(k, q)| {
-                        // Key values are unit (re-normalised after rounding to f32, so the
-                        // validator's unit check holds); CUBICSPLINE tangents are written as is.
-                        if per == 1 || k % 3 == 1 {
-                            unit_f32(*q)
-                        } else {
-                            q.to_array().map(|x| x as f32)
-                        }
-                    })
-                    .collect();
-                add(
-                    &mut b,
-                    tr.times(),
-                    vals,
-                    "VEC4",
-                    4,
-                    tr.interpolation(),
-                    node,
-                    "rotation",
-                )?;
-            }
-            if let Some(tr) = clip.scale(j) {
-                add(
-                    &mut b,
-                    tr.times(),
-                    vec3s(tr),
-                    "VEC3",
-                    3,
-                    tr.interpolation(),
-                    node,
-                    "scale",
-                )?;
-            }
-        }
-        if !clip.morph_tracks().is_empty() {
-            warnings.push(format!(
-                "{what}: {} morph weight tracks not written (marey writes no meshes)",
-                clip.morph_tracks().len()
-            ));
-        }
-        if channels.is_empty() {
-            warnings.push(format!(
-                "{what}: no tracks; not written (glTF animations need a channel)"
-            ));
-            continue;
-        }
-        let mut a = Map::new();
-        if !clip.name().is_empty() {
-            a.insert("name".into(), json!(clip.name()));
-        }
-        a.insert("samplers".into(), Value::from(samplers));
-        a.insert("channels".into(), Value::from(channels));
-        animations.push(Value::Object(a));
-    }
+    let animations = animations(&mut b, skeleton, clips, false, &mut warnings)?;
 
     let mut skins_json = Vec::new();
     for (si, s) in skins.iter().enumerate() {
@@ -317,6 +232,133 @@ fn build(
         doc.insert("buffers".into(), json!([{ "byteLength": b.bin.len() }]));
     }
     Ok((Value::Object(doc), b.bin, warnings))
+}
+
+/// The `animations` array of `clips`, their keys appended to `b`: node `i` is raw joint `i` of
+/// `skeleton`. Morph weight tracks are written when `with_morph` (the document has the meshes
+/// they drive), else reported in `warnings`; clips without tracks are reported and left out.
+pub(super) fn animations(
+    b: &mut Builder,
+    skeleton: &Skeleton,
+    clips: &[Clip],
+    with_morph: bool,
+    warnings: &mut Vec<String>,
+) -> Result<Vec<Value>> {
+    let path = Path::new("<gltf>");
+    let n = skeleton.num_joints();
+    let mut animations = Vec::new();
+    for (ci, clip) in clips.iter().enumerate() {
+        let mut samplers = Vec::new();
+        let mut channels = Vec::new();
+        let what = format!("clip {ci} ({:?})", clip.name());
+        let mut add = |b: &mut Builder,
+                       times: &[f64],
+                       values: Vec<f32>,
+                       ty: &str,
+                       comps: usize,
+                       ip: Interpolation,
+                       node: usize,
+                       target: &str|
+         -> Result<()> {
+            let t = times_f32(times, &what).map_err(|m| Error::unsupported(path, m))?;
+            let input = b.accessor(&t, "SCALAR", 1, true);
+            let output = b.accessor(&values, ty, comps, false);
+            samplers
+                .push(json!({"input": input, "output": output, "interpolation": interp_name(ip)}));
+            channels.push(
+                json!({"sampler": samplers.len() - 1, "target": {"node": node, "path": target}}),
+            );
+            Ok(())
+        };
+        for j in 0..clip.num_joints().min(n) {
+            let node = skeleton.raw_index(j);
+            if let Some(tr) = clip.translation(j) {
+                add(
+                    b,
+                    tr.times(),
+                    vec3s(tr),
+                    "VEC3",
+                    3,
+                    tr.interpolation(),
+                    node,
+                    "translation",
+                )?;
+            }
+            if let Some(tr) = clip.rotation(j) {
+                let per = tr.interpolation().values_per_key();
+                let vals: Vec<f32> = tr
+                    .values()
+                    .iter()
+                    .enumerate()
+                    .flat_map(|(k, q)| {
+                        // Key values are unit (re-normalised after rounding to f32, so the
+                        // validator's unit check holds); CUBICSPLINE tangents are written as is.
+                        if per == 1 || k % 3 == 1 {
+                            unit_f32(*q)
+                        } else {
+                            q.to_array().map(|x| x as f32)
+                        }
+                    })
+                    .collect();
+                add(
+                    b,
+                    tr.times(),
+                    vals,
+                    "VEC4",
+                    4,
+                    tr.interpolation(),
+                    node,
+                    "rotation",
+                )?;
+            }
+            if let Some(tr) = clip.scale(j) {
+                add(
+                    b,
+                    tr.times(),
+                    vec3s(tr),
+                    "VEC3",
+                    3,
+                    tr.interpolation(),
+                    node,
+                    "scale",
+                )?;
+            }
+        }
+        if with_morph {
+            for m in clip.morph_tracks() {
+                let values: Vec<f32> = m.values().iter().map(|&x| x as f32).collect();
+                add(
+                    b,
+                    m.times(),
+                    values,
+                    "SCALAR",
+                    1,
+                    m.interpolation(),
+                    m.node,
+                    "weights",
+                )?;
+            }
+        } else if !clip.morph_tracks().is_empty() {
+            warnings.push(format!(
+                "{what}: {} morph weight tracks not written (the nodes have no meshes here)",
+                clip.morph_tracks().len()
+            ));
+        }
+        if channels.is_empty() {
+            warnings.push(format!(
+                "{what}: no tracks; not written (glTF animations need a channel)"
+            ));
+            continue;
+        }
+        let mut a = Map::new();
+        if !clip.name().is_empty() {
+            a.insert("name".into(), json!(clip.name()));
+        }
+        a.insert("samplers".into(), Value::from(samplers));
+        a.insert("channels".into(), Value::from(channels));
+        animations.push(Value::Object(a));
+    }
+    Ok(animations)
 }
 
 fn vec3s(tr: &Track<Vec3>) -> Vec<f32> {
@@ -400,14 +442,36 @@ pub fn save_gltf(
         Error::Unsupported { message, .. } => Error::unsupported(path, message),
         other => other,
     };
+    if !matches!(ext.as_deref(), Some("glb" | "gltf")) {
+        return Err(Error::unsupported(
+            path,
+            "expected a .gltf or .glb file name",
+        ));
+    }
+    let (doc, bin, w) = build(skeleton, clips, skins, "marey-io").map_err(relabel)?;
+    write_document(path, doc, bin, options)?;
+    Ok(w)
+}
+
+/// Writes a document and its one binary buffer to `path`: `.glb` as one file, `.gltf` with the
+/// buffer in `<stem>.bin` beside it (or a data URI with [`GltfWriteOptions::embed`]), each file
+/// atomically, the `.bin` first.
+///
+/// # Errors
+/// [`Error::Unsupported`] for another extension; [`Error::Io`] when writing fails.
+pub(crate) fn write_document(
+    path: &Path,
+    mut doc: Value,
+    bin: Vec<u8>,
+    options: &GltfWriteOptions,
+) -> Result<()> {
+    let ext = path
+        .extension()
+        .and_then(|e| e.to_str())
+        .map(str::to_ascii_lowercase);
     match ext.as_deref() {
-        Some("glb") => {
-            let (bytes, w) = to_glb(skeleton, clips, skins).map_err(relabel)?;
-            crate::atomic::write_atomic(path, &bytes)?;
-            Ok(w)
-        }
+        Some("glb") => crate::atomic::write_atomic(path, &container(&doc, bin)),
         Some("gltf") => {
-            let (mut doc, bin, w) = build(skeleton, clips, skins, "marey-io").map_err(relabel)?;
             let mut files: Vec<(PathBuf, Vec<u8>)> = Vec::new();
             if !bin.is_empty() {
                 let uri = if options.embed {
@@ -428,8 +492,7 @@ pub fn save_gltf(
             }
             let text = serde_json::to_vec_pretty(&doc).unwrap_or_default();
             files.push((path.to_path_buf(), text));
-            crate::atomic::write_all_atomic(&files)?;
-            Ok(w)
+            crate::atomic::write_all_atomic(&files)
         }
         _ => Err(Error::unsupported(
             path,

@@ -89,6 +89,40 @@ pub fn validate(script: &Path, file: &Path) -> serde_json::Value {
     v["issues"].clone()
 }
 
+/// Runs the validator on `file` and on `source`, the file it was written from, and panics when
+/// `file` has an error the source does not have (an error marey kept, such as an image missing
+/// beside the source, is the source's); returns `file`'s `issues`.
+pub fn validate_like(script: &Path, file: &Path, source: &Path) -> serde_json::Value {
+    let report = |f: &Path| -> serde_json::Value {
+        let out = Command::new("node").arg(script).arg(f).output().unwrap();
+        serde_json::from_slice(&out.stdout)
+            .unwrap_or_else(|e| panic!("{}: no report ({e})", f.display()))
+    };
+    let errors = |v: &serde_json::Value| -> Vec<String> {
+        v["issues"]["messages"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter(|m| m["severity"] == 0)
+            .map(|m| m["code"].as_str().unwrap_or("").to_string())
+            .collect()
+    };
+    let (got, had) = (report(file), report(source));
+    let had = errors(&had);
+    let new: Vec<String> = errors(&got)
+        .into_iter()
+        .filter(|c| !had.contains(c))
+        .collect();
+    assert!(
+        new.is_empty(),
+        "{}: errors {new:?} that {} does not have: {}",
+        file.display(),
+        source.display(),
+        serde_json::to_string_pretty(&got["issues"]).unwrap()
+    );
+    got["issues"].clone()
+}
+
 /// Standard base64 with padding (for `data:` URIs of hand-made documents).
 pub fn b64(bytes: &[u8]) -> String {
     const A: &[u8; 64] = b"ABCDEFGHIJKLMNOPQRSTUVWXYZabcdefghijklmnopqrstuvwxyz0123456789+/";

@@ -1,0 +1,535 @@
+//! The glTF document a [`Scene`](crate::Scene) was read from, and writing it back with new
+//! animations: everything marey does not change (meshes, materials, textures, images, cameras,
+//! skins, extras, extensions, the scenes) is copied as it was read.
+//!
+//! What changes on the way out:
+//! - `animations` are written afresh from the scene's clips (morph weight tracks included);
+//! - a node's rest transform is rewritten only when the skeleton's differs from the file's;
+//! - every buffer is repacked into one (the `.glb`'s BIN chunk, or one `.bin` / data URI for a
+//!   `.gltf`), each buffer view keeping its alignment; images stored as files beside the source
+//!   or as data URIs are embedded as buffer views, so the output does not depend on where it is
+//!   written (an image that cannot be read keeps its `uri`, with a warning);
+//! - the accessors and buffer views that only the old animations used are dropped (when the
+//!   document uses no extension that could refer to them), so the validator finds no unused data.
+
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+use marey::f64::anim::{Clip, Skeleton, Skin, Transform};
+use marey::f64::{Mat4, Quat, Vec3};
+use serde_json::{json, Map, Value};
+
+use super::accessor::buffer_bytes;
+use super::write::{animations, Builder};
+use crate::error::{Error, Result};
+
+/// A glTF file as read: its JSON and its GLB binary chunk, kept so that a save can write back
+/// what marey does not change. Cheap to share (scenes hold it in an `Arc`).
+#[derive(Clone, PartialEq, Eq)]
+pub struct GltfDocument {
+    path: PathBuf,
+    json: Vec<u8>,
+    bin: Option<Vec<u8>>,
+}
+
+impl std::fmt::Debug for GltfDocument {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("GltfDocument")
+            .field("path", &self.path)
+            .field("json_bytes", &self.json.len())
+            .field("bin_bytes", &self.bin.as_ref().map(Vec::len))
+            .finish()
+    }
+}
+
+/// Extensions that refer to no accessor or buffer view (or only where this module looks:
+/// `EXT_mesh_gpu_instancing`); with any other, nothing is dropped or renumbered.
+const SAFE_EXTENSIONS: &[&str] = &[
+    "KHR_lights_punctual",
+    "KHR_mesh_quantization",
+    "KHR_texture_transform",
+    "KHR_texture_basisu",
+    "KHR_xmp_json_ld",
+    "EXT_texture_webp",
+    "EXT_texture_avif",
+    "EXT_mesh_gpu_instancing",
+];
+
+impl GltfDocument {
+    pub(crate) fn new(path: &Path, json: &[u8], bin: Option<&[u8]>) -> Self {
+        GltfDocument {
+            path: path.to_path_buf(),
+            json: json.to_vec(),
+            bin: bin.map(<[u8]>::to_vec),
+        }
+    }
+
+    /// The file it was read from (relative URIs resolve against its folder).
+    #[must_use]
+    pub fn path(&self) -> &Path {
+        &self.path
+    }
+}
+
+/// The items of array `key` of `v`, if it has one (without adding a `null` member, as indexing
+/// a `Value` mutably would).
+fn items_mut<'a>(v: &'a mut Value, key: &str) -> impl Iterator<Item = &'a mut Value> {
+    v.get_mut(key)
+        .and_then(Value::as_array_mut)
+        .into_iter()
+        .flatten()
+}
+
+/// `value` as an index.
+fn index(v: &Value) -> Option<usize> {
+    v.as_u64().and_then(|i| usize::try_from(i).ok())
+}
+
+fn floats<const N: usize>(v: Option<&Value>, default: [f64; N]) -> [f64; N] {
+    let mut out = default;
+    if let Some(a) = v.and_then(Value::as_array) {
+        for (o, x) in out.iter_mut().zip(a) {
+            *o = x.as_f64().unwrap_or(f64::NAN);
+        }
+    }
+    out
+}
+
+/// Whether the skeleton's rest transform is the node's (to single precision).
+fn same_rest(node: &Map<String, Value>, rest: &Transform) -> bool {
+    let close = |a: &[f64], b: &[f64]| {
+        a.iter()
+            .zip(b)
+            .all(|(x, y)| (x - y).abs() <= 1e-6 * x.abs().max(y.abs()).max(1.0))
+    };
+    if let Some(m) = node.get("matrix") {
+        let m: [f64; 16] = floats(Some(m), [f64::NAN; 16]);
+        let r = Mat4::from_scale_rotation_translation(rest.scale, rest.rotation, rest.translation);
+        return close(&m, &r.to_cols_array());
+    }
+    let t = floats(node.get("translation"), [0.0; 3]);
+    let s = floats(node.get("scale"), [1.0; 3]);
+    let q = Quat::from_array(floats(node.get("rotation"), [0.0, 0.0, 0.0, 1.0]));
+    let q = if q.is_finite() && q.length() > 0.0 {
+        q.normalize()
+    } else {
+        q
+    };
+    let r = rest.rotation.normalize();
+    let sign = if q.dot(r) < 0.0 { -1.0 } else { 1.0 };
+    close(&t, &rest.translation.to_array())
+        && close(&s, &rest.scale.to_array())
+        && close(&(q * sign).to_array(), &r.to_array())
+}
+
+/// Writes `rest` as the node's `translation`, `rotation`, `scale` (single precision, defaults
+/// left out), replacing a `matrix`.
+fn set_rest(node: &mut Map<String, Value>, rest: &Transform) {
+    for k in ["matrix", "translation", "rotation", "scale"] {
+        node.remove(k);
+    }
+    let f = |v: &[f64]| Value::from(v.iter().map(|&x| f64::from(x as f32)).collect::<Vec<_>>());
+    if rest.translation != Vec3::ZERO {
+        node.insert("translation".into(), f(&rest.translation.to_array()));
+    }
+    let r = rest.rotation.normalize();
+    if r != Quat::IDENTITY {
+        node.insert("rotation".into(), f(&r.to_array()));
+    }
+    if rest.scale != Vec3::ONE {
+        node.insert("scale".into(), f(&rest.scale.to_array()));
+    }
+}
+
+/// Why `root` is not the document of this skeleton and these skins, if it is not.
+fn mismatch(root: &Value, skeleton: &Skeleton, skins: &[Skin]) -> Option<String> {
+    let nodes = root["nodes"].as_array().map_or(&[][..], Vec::as_slice);
+    if nodes.len() != skeleton.num_joints() {
+        return Some(format!(
+            "the skeleton has {} joints, the file {} nodes",
+            skeleton.num_joints(),
+            nodes.len()
+        ));
+    }
+    let mut parent = vec![None; nodes.len()];
+    for (i, n) in nodes.iter().enumerate() {
+        for c in n["children"].as_array().into_iter().flatten() {
+            if let Some(c) = index(c).filter(|&c| c < parent.len()) {
+                parent[c] = Some(i);
+            }
+        }
+    }
+    for (raw, n) in nodes.iter().enumerate() {
+        let j = skeleton.from_raw_index(raw)?;
+        let name = n["name"].as_str().unwrap_or("");
+        if skeleton.name(j).unwrap_or("") != name {
+            return Some(format!("node {raw} is named {name:?} in the file"));
+        }
+        if skeleton.parent(j).map(|p| skeleton.raw_index(p)) != parent[raw] {
+            return Some(format!("node {raw} has another parent in the file"));
+        }
+    }
+    let file_skins = root["skins"].as_array().map_or(&[][..], Vec::as_slice);
+    if file_skins.len() != skins.len() {
+        return Some(format!(
+            "{} skins, the file has {}",
+            skins.len(),
+            file_skins.len()
+        ));
+    }
+    for (si, (s, f)) in skins.iter().zip(file_skins).enumerate() {
+        let ours: Vec<usize> = s.joints().iter().map(|&j| skeleton.raw_index(j)).collect();
+        let theirs: Vec<usize> = f["joints"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .filter_map(index)
+            .collect();
+        if ours != theirs {
+            return Some(format!("skin {si} has other joints than in the file"));
+        }
+    }
+    None
+}
+
+/// Every accessor index the document's meshes, skins and GPU instancing refer to.
+fn accessors_in_use(root: &Value) -> BTreeSet<usize> {
+    let mut used = BTreeSet::new();
+    let add_map = |m: &Value, used: &mut BTreeSet<usize>| {
+        for v in m.as_object().into_iter().flat_map(|o| o.values()) {
+            used.extend(index(v));
+        }
+    };
+    for mesh in root["meshes"].as_array().into_iter().flatten() {
+        for p in mesh["primitives"].as_array().into_iter().flatten() {
+            add_map(&p["attributes"], &mut used);
+            used.extend(index(&p["indices"]));
+            for t in p["targets"].as_array().into_iter().flatten() {
+                add_map(t, &mut used);
+            }
+        }
+    }
+    for s in root["skins"].as_array().into_iter().flatten() {
+        used.extend(index(&s["inverseBindMatrices"]));
+    }
+    for n in root["nodes"].as_array().into_iter().flatten() {
+        add_map(
+            &n["extensions"]["EXT_mesh_gpu_instancing"]["attributes"],
+            &mut used,
+        );
+    }
+    used
+}
+
+/// The image's MIME type from its file name, for the types glTF and its extensions allow.
+fn mime_of(uri: &str) -> Option<&'static str> {
+    let ext = uri.rsplit('.').next()?.to_ascii_lowercase();
+    Some(match ext.as_str() {
+        "png" => "image/png",
+        "jpg" | "jpeg" => "image/jpeg",
+        "webp" => "image/webp",
+        "ktx2" => "image/ktx2",
+        "avif" => "image/avif",
+        _ => return None,
+    })
+}
+
+/// The document of `doc` with the animations replaced by `clips` and the rest poses by
+/// `skeleton`'s, and its one binary buffer (see the module documentation). `Ok(None)` with the
+/// reason when `skeleton` or `skins` are not the document's (a different hierarchy, names or skin
+/// joints): the caller then writes a fresh document.
+pub(crate) fn rebuild(
+    doc: &GltfDocument,
+    skeleton: &Skeleton,
+    clips: &[Clip],
+    skins: &[Skin],
+) -> Result<std::result::Result<(Value, Vec<u8>, Vec<String>), String>> {
+    let src = doc.path.as_path();
+    let mut root: Value = serde_json::from_slice(&doc.json)
+        .map_err(|e| Error::gltf(src, "", format!("not valid JSON: {e}")))?;
+    if !root.is_object() {
+        return Ok(Err("the document is not a JSON object".into()));
+    }
+    if let Some(why) = mismatch(&root, skeleton, skins) {
+        return Ok(Err(why));
+    }
+    let mut warnings = Vec::new();
+    let file = src.display();
+
+    // Channels marey does not read (an extension's target) go with the old animations.
+    for (ai, a) in root["animations"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .enumerate()
+    {
+        for (ci, c) in a["channels"].as_array().into_iter().flatten().enumerate() {
+            let p = c["target"]["path"].as_str().unwrap_or("");
+            if !matches!(p, "translation" | "rotation" | "scale" | "weights") {
+                warnings.push(format!(
+                    "{file}: /animations/{ai}/channels/{ci}: target path {p:?} is not kept \
+                     (animations are rewritten from the clips)"
+                ));
+            }
+        }
+    }
+
+    // Which accessors and views survive.
+    let n_acc = root["accessors"].as_array().map_or(0, Vec::len);
+    let n_views = root["bufferViews"].as_array().map_or(0, Vec::len);
+    let safe = root["extensionsUsed"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_str)
+        .all(|e| e.starts_with("KHR_materials_") || SAFE_EXTENSIONS.contains(&e));
+    let mut keep_acc = vec![true; n_acc];
+    if safe {
+        let used = accessors_in_use(&root);
+        for a in root["animations"].as_array().into_iter().flatten() {
+            for s in a["samplers"].as_array().into_iter().flatten() {
+                for k in ["input", "output"] {
+                    if let Some(i) = index(&s[k]).filter(|i| *i < n_acc && !used.contains(i)) {
+                        keep_acc[i] = false;
+                    }
+                }
+            }
+        }
+    }
+    let acc_views = |a: &Value| {
+        [
+            index(&a["bufferView"]),
+            index(&a["sparse"]["indices"]["bufferView"]),
+            index(&a["sparse"]["values"]["bufferView"]),
+        ]
+        .into_iter()
+        .flatten()
+    };
+    let mut keep_view = vec![true; n_views];
+    if safe {
+        let mut kept = BTreeSet::new();
+        let mut dropped = BTreeSet::new();
+        for (i, a) in root["accessors"]
+            .as_array()
+            .into_iter()
+            .flatten()
+            .enumerate()
+        {
+            let set = if keep_acc[i] { &mut kept } else { &mut dropped };
+            set.extend(acc_views(a));
+        }
+        for im in root["images"].as_array().into_iter().flatten() {
+            kept.extend(index(&im["bufferView"]));
+        }
+        for v in dropped.difference(&kept) {
+            if let Some(k) = keep_view.get_mut(*v) {
+                *k = false;
+            }
+        }
+    }
+    let renumber = |keep: &[bool]| -> Vec<Option<usize>> {
+        let mut next = 0;
+        keep.iter()
+            .map(|&k| {
+                k.then(|| {
+                    next += 1;
+                    next - 1
+                })
+            })
+            .collect()
+    };
+    let acc_map = renumber(&keep_acc);
+    let view_map = renumber(&keep_view);
+
+    // The kept views' bytes, repacked into one buffer.
+    let buffers = root["buffers"].as_array().cloned().unwrap_or_default();
+    let mut loaded: Vec<Option<Vec<u8>>> = vec![None; buffers.len()];
+    let mut b = Builder {
+        bin: Vec::new(),
+        views: Vec::new(),
+        accessors: Vec::new(),
+    };
+    let views = root["bufferViews"].as_array().cloned().unwrap_or_default();
+    for (vi, v) in views.iter().enumerate() {
+        if !keep_view[vi] {
+            continue;
+        }
+        let ptr = format!("/bufferViews/{vi}");
+        let bad = |m: String| Error::gltf(src, ptr.clone(), m);
+        let bi = index(&v["buffer"])
+            .filter(|&i| i < buffers.len())
+            .ok_or_else(|| bad("no valid `buffer`".into()))?;
+        if loaded[bi].is_none() {
+            let buf = &buffers[bi];
+            loaded[bi] = Some(buffer_bytes(
+                src,
+                bi,
+                buf["uri"].as_str(),
+                buf["byteLength"].as_u64().unwrap_or(0),
+                doc.bin.as_deref(),
+            )?);
+        }
+        let data = loaded[bi].as_deref().unwrap_or(&[]);
+        let start = v["byteOffset"].as_u64().unwrap_or(0) as usize;
+        let len = v["byteLength"].as_u64().unwrap_or(0) as usize;
+        let bytes = start
+            .checked_add(len)
+            .and_then(|end| data.get(start..end))
+            .ok_or_else(|| {
+                bad(format!(
+                    "byteOffset {start} + byteLength {len} exceeds its buffer's {} bytes",
+                    data.len()
+                ))
+            })?;
+        let new = b.view(bytes, start);
+        let mut out = v.clone();
+        out["buffer"] = json!(0);
+        out["byteOffset"] = b.views[new]["byteOffset"].clone();
+        b.views[new] = out;
+    }
+    for (ai, a) in root["accessors"]
+        .as_array()
+        .cloned()
+        .unwrap_or_default()
+        .into_iter()
+        .enumerate()
+    {
+        if !keep_acc[ai] {
+            continue;
+        }
+        let mut a = a;
+        for ptr in [
+            "/bufferView",
+            "/sparse/indices/bufferView",
+            "/sparse/values/bufferView",
+        ] {
+            if let Some(slot) = a.pointer_mut(ptr) {
+                if let Some(new) = index(slot).and_then(|v| view_map.get(v).copied().flatten()) {
+                    *slot = json!(new);
+                }
+            }
+        }
+        b.accessors.push(a);
+    }
+
+    // Images: views renumbered; files beside the source and data URIs embedded as views.
+    let dir = src.parent().unwrap_or(Path::new("."));
+    {
+        for (ii, im) in items_mut(&mut root, "images").enumerate() {
+            if let Some(v) = index(&im["bufferView"]) {
+                im["bufferView"] = json!(view_map.get(v).copied().flatten().unwrap_or(v));
+                continue;
+            }
+            let Some(uri) = im["uri"].as_str().map(str::to_string) else {
+                continue;
+            };
+            let (bytes, mime) = if let Some(rest) = uri.strip_prefix("data:") {
+                let (head, body) = rest.split_once(',').unwrap_or((rest, ""));
+                let bytes = if head.ends_with(";base64") {
+                    crate::base64::decode(body.as_bytes()).map_err(|k| {
+                        Error::gltf(
+                            src,
+                            format!("/images/{ii}/uri"),
+                            format!("invalid base64 at character {} of the data", k + 1),
+                        )
+                    })
+                } else {
+                    Ok(crate::base64::percent_decode(body).into_bytes())
+                };
+                let mime = head.trim_end_matches(";base64");
+                (bytes.map_err(|e| e.to_string()), Some(mime.to_string()))
+            } else {
+                let rel = crate::base64::percent_decode(&uri);
+                let file = dir.join(&rel);
+                let bytes = std::fs::read(&file)
+                    .map_err(|e| format!("cannot read {} ({e})", file.display()));
+                (bytes, mime_of(&rel).map(str::to_string))
+            };
+            let mime = im["mimeType"].as_str().map(str::to_string).or(mime);
+            match (bytes, mime) {
+                (Ok(bytes), Some(mime)) if !mime.is_empty() => {
+                    let v = b.view(&bytes, 0);
+                    let o = im.as_object_mut().expect("images are objects");
+                    o.remove("uri");
+                    o.insert("bufferView".into(), json!(v));
+                    o.insert("mimeType".into(), json!(mime));
+                }
+                (Err(e), _) => {
+                    warnings.push(format!("{file}: /images/{ii}: {e}; its uri is kept as is"))
+                }
+                (Ok(_), _) => warnings.push(format!(
+                    "{file}: /images/{ii}: unknown image type of {uri:?}; its uri is kept as is"
+                )),
+            }
+        }
+    }
+
+    // Accessor references renumbered.
+    let remap = |v: &mut Value| {
+        if let Some(new) = index(v).and_then(|i| acc_map.get(i).copied().flatten()) {
+            *v = json!(new);
+        }
+    };
+    let remap_map = |m: &mut Value| {
+        for v in m.as_object_mut().into_iter().flat_map(|o| o.values_mut()) {
+            remap(v);
+        }
+    };
+    for mesh in items_mut(&mut root, "meshes") {
+        for p in items_mut(mesh, "primitives") {
+            if let Some(a) = p.get_mut("attributes") {
+                remap_map(a);
+            }
+            if p.get("indices").is_some() {
+                remap(&mut p["indices"]);
+            }
+            for t in items_mut(p, "targets") {
+                remap_map(t);
+            }
+        }
+    }
+    for s in items_mut(&mut root, "skins") {
+        if s.get("inverseBindMatrices").is_some() {
+            remap(&mut s["inverseBindMatrices"]);
+        }
+    }
+    for (raw, n) in items_mut(&mut root, "nodes").enumerate() {
+        if let Some(inst) = n.pointer_mut("/extensions/EXT_mesh_gpu_instancing/attributes") {
+            remap_map(inst);
+        }
+        let Some(j) = skeleton.from_raw_index(raw) else {
+            continue;
+        };
+        let rest = skeleton.rest_pose()[j];
+        if let Some(o) = n.as_object_mut() {
+            if !same_rest(o, &rest) {
+                if !rest.is_finite() {
+                    return Err(Error::unsupported(
+                        src,
+                        format!("joint {raw}: rest pose is not finite"),
+                    ));
+                }
+                set_rest(o, &rest);
+            }
+        }
+    }
+
+    // The new animations, their data after everything kept.
+    let anims = animations(&mut b, skeleton, clips, true, &mut warnings)?;
+    let o = root.as_object_mut().expect("checked above");
+    o.remove("animations");
+    if !anims.is_empty() {
+        o.insert("animations".into(), Value::from(anims));
+    }
+    for (k, v) in [("accessors", b.accessors), ("bufferViews", b.views)] {
+        o.remove(k);
+        if !v.is_empty() {
+            o.insert(k.into(), Value::from(v));
+        }
+    }
+    o.remove("buffers");
+    if !b.bin.is_empty() {
+        o.insert("buffers".into(), json!([{ "byteLength": b.bin.len() }]));
+    }
+    Ok(Ok((root, b.bin, warnings)))
+}
