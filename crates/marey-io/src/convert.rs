@@ -451,11 +451,11 @@ pub fn save(path: impl AsRef<Path>, scene: &Scene, options: &SaveOptions) -> Res
             let mut warnings = Vec::new();
             if let Some(doc) = &scene.document {
                 match crate::gltf::rebuild(doc, &scene.skeleton, &clips, &scene.skins)? {
-                    Ok((json, bin, w)) => {
+                    crate::gltf::Rebuilt::Document(json, bin, w) => {
                         crate::gltf::write_document(path, json, bin, &options.gltf)?;
                         return Ok(w);
                     }
-                    Err(why) => warnings.push(format!(
+                    crate::gltf::Rebuilt::NotTheFile(why) => warnings.push(format!(
                         "{}: the skeleton is not {}'s any more ({why}): its meshes, materials \
                          and extras are not written",
                         path.display(),

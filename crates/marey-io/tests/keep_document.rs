@@ -319,7 +319,7 @@ fn morph_targets_and_weights_are_kept() {
             assert!(back.meshes == scene.meshes, "{rel} -> {ext}: meshes differ");
         }
     }
-    let cube = marey_io::load(data.join(&"khronos-sample-models/via-raylib/AnimatedMorphCube.glb"))
+    let cube = marey_io::load(data.join("khronos-sample-models/via-raylib/AnimatedMorphCube.glb"))
         .unwrap();
     assert!(cube.clips.iter().any(|c| !c.morph_tracks().is_empty()));
 }

@@ -234,24 +234,34 @@ fn mime_of(uri: &str) -> Option<&'static str> {
     })
 }
 
+/// What [`rebuild`] made.
+pub(crate) enum Rebuilt {
+    /// The document, its one binary buffer, and the warnings.
+    Document(Value, Vec<u8>, Vec<String>),
+    /// The skeleton or skins are not the document's, for this reason.
+    NotTheFile(String),
+}
+
 /// The document of `doc` with the animations replaced by `clips` and the rest poses by
-/// `skeleton`'s, and its one binary buffer (see the module documentation). `Ok(None)` with the
-/// reason when `skeleton` or `skins` are not the document's (a different hierarchy, names or skin
-/// joints): the caller then writes a fresh document.
+/// `skeleton`'s, and its one binary buffer (see the module documentation);
+/// [`Rebuilt::NotTheFile`] with the reason when `skeleton` or `skins` are not the document's (a
+/// different hierarchy, names or skin joints): the caller then writes a fresh document.
 pub(crate) fn rebuild(
     doc: &GltfDocument,
     skeleton: &Skeleton,
     clips: &[Clip],
     skins: &[Skin],
-) -> Result<std::result::Result<(Value, Vec<u8>, Vec<String>), String>> {
+) -> Result<Rebuilt> {
     let src = doc.path.as_path();
     let mut root: Value = serde_json::from_slice(&doc.json)
         .map_err(|e| Error::gltf(src, "", format!("not valid JSON: {e}")))?;
     if !root.is_object() {
-        return Ok(Err("the document is not a JSON object".into()));
+        return Ok(Rebuilt::NotTheFile(
+            "the document is not a JSON object".into(),
+        ));
     }
     if let Some(why) = mismatch(&root, skeleton, skins) {
-        return Ok(Err(why));
+        return Ok(Rebuilt::NotTheFile(why));
     }
     let mut warnings = Vec::new();
     let file = src.display();
@@ -531,5 +541,5 @@ pub(crate) fn rebuild(
     if !b.bin.is_empty() {
         o.insert("buffers".into(), json!([{ "byteLength": b.bin.len() }]));
     }
-    Ok(Ok((root, b.bin, warnings)))
+    Ok(Rebuilt::Document(root, b.bin, warnings))
 }

@@ -43,8 +43,8 @@ use std::path::Path;
 use crate::error::Result;
 use crate::scene::Scene;
 
-pub(crate) use document::rebuild;
 pub use document::GltfDocument;
+pub(crate) use document::{rebuild, Rebuilt};
 pub use mesh_write::{static_meshes_to_glb, StaticMesh};
 pub(crate) use write::write_document;
 pub use write::{save_gltf, to_glb, GltfWriteOptions};
