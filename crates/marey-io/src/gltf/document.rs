@@ -192,7 +192,7 @@ fn mismatch(root: &Value, skeleton: &Skeleton, skins: &[Skin]) -> Option<String>
     None
 }
 
-/// Every accessor index the document's meshes, skins and GPU instancing refer to.
+/// Every accessor index the document refers to: meshes, skins, animations, GPU instancing.
 fn accessors_in_use(root: &Value) -> BTreeSet<usize> {
     let mut used = BTreeSet::new();
     let add_map = |m: &Value, used: &mut BTreeSet<usize>| {
@@ -212,6 +212,12 @@ fn accessors_in_use(root: &Value) -> BTreeSet<usize> {
     for s in root["skins"].as_array().into_iter().flatten() {
         used.extend(index(&s["inverseBindMatrices"]));
     }
+    for a in root["animations"].as_array().into_iter().flatten() {
+        for s in a["samplers"].as_array().into_iter().flatten() {
+            used.extend(index(&s["input"]));
+            used.extend(index(&s["output"]));
+        }
+    }
     for n in root["nodes"].as_array().into_iter().flatten() {
         add_map(
             &n["extensions"]["EXT_mesh_gpu_instancing"]["attributes"],
@@ -219,6 +225,47 @@ fn accessors_in_use(root: &Value) -> BTreeSet<usize> {
         );
     }
     used
+}
+
+/// Every accessor reference of the document, for renumbering.
+fn for_each_accessor_ref(root: &mut Value, f: &mut dyn FnMut(&mut Value)) {
+    let map = |m: &mut Value, f: &mut dyn FnMut(&mut Value)| {
+        for v in m.as_object_mut().into_iter().flat_map(|o| o.values_mut()) {
+            f(v);
+        }
+    };
+    for mesh in items_mut(root, "meshes") {
+        for p in items_mut(mesh, "primitives") {
+            if let Some(a) = p.get_mut("attributes") {
+                map(a, f);
+            }
+            if let Some(i) = p.get_mut("indices") {
+                f(i);
+            }
+            for t in items_mut(p, "targets") {
+                map(t, f);
+            }
+        }
+    }
+    for s in items_mut(root, "skins") {
+        if let Some(i) = s.get_mut("inverseBindMatrices") {
+            f(i);
+        }
+    }
+    for a in items_mut(root, "animations") {
+        for s in items_mut(a, "samplers") {
+            for k in ["input", "output"] {
+                if let Some(i) = s.get_mut(k) {
+                    f(i);
+                }
+            }
+        }
+    }
+    for n in items_mut(root, "nodes") {
+        if let Some(inst) = n.pointer_mut("/extensions/EXT_mesh_gpu_instancing/attributes") {
+            map(inst, f);
+        }
+    }
 }
 
 /// The image's MIME type from its file name, for the types glTF and its extensions allow.
@@ -234,136 +281,35 @@ fn mime_of(uri: &str) -> Option<&'static str> {
     })
 }
 
-/// What [`rebuild`] made.
-pub(crate) enum Rebuilt {
-    /// The document, its one binary buffer, and the warnings.
-    Document(Value, Vec<u8>, Vec<String>),
-    /// The skeleton or skins are not the document's, for this reason.
-    NotTheFile(String),
+/// A document being rewritten: its JSON, and every buffer view's bytes in one buffer (`b`,
+/// whose `accessors` and `views` are the document's, same indices) to which new data is
+/// appended.
+struct Open {
+    root: Value,
+    b: Builder,
+    warnings: Vec<String>,
 }
 
-/// The document of `doc` with the animations replaced by `clips` and the rest poses by
-/// `skeleton`'s, and its one binary buffer (see the module documentation);
-/// [`Rebuilt::NotTheFile`] with the reason when `skeleton` or `skins` are not the document's (a
-/// different hierarchy, names or skin joints): the caller then writes a fresh document.
-pub(crate) fn rebuild(
-    doc: &GltfDocument,
-    skeleton: &Skeleton,
-    clips: &[Clip],
-    skins: &[Skin],
-) -> Result<Rebuilt> {
+/// Parses `doc` and moves its buffer views into one buffer (each keeping its alignment), and
+/// its images stored as files or data URIs into buffer views.
+fn open(doc: &GltfDocument) -> Result<Open> {
     let src = doc.path.as_path();
     let mut root: Value = serde_json::from_slice(&doc.json)
         .map_err(|e| Error::gltf(src, "", format!("not valid JSON: {e}")))?;
     if !root.is_object() {
-        return Ok(Rebuilt::NotTheFile(
-            "the document is not a JSON object".into(),
-        ));
-    }
-    if let Some(why) = mismatch(&root, skeleton, skins) {
-        return Ok(Rebuilt::NotTheFile(why));
+        return Err(Error::gltf(src, "", "the document is not a JSON object"));
     }
     let mut warnings = Vec::new();
     let file = src.display();
-
-    // Channels marey does not read (an extension's target) go with the old animations.
-    for (ai, a) in root["animations"]
-        .as_array()
-        .into_iter()
-        .flatten()
-        .enumerate()
-    {
-        for (ci, c) in a["channels"].as_array().into_iter().flatten().enumerate() {
-            let p = c["target"]["path"].as_str().unwrap_or("");
-            if !matches!(p, "translation" | "rotation" | "scale" | "weights") {
-                warnings.push(format!(
-                    "{file}: /animations/{ai}/channels/{ci}: target path {p:?} is not kept \
-                     (animations are rewritten from the clips)"
-                ));
-            }
-        }
-    }
-
-    // Which accessors and views survive.
-    let n_acc = root["accessors"].as_array().map_or(0, Vec::len);
-    let n_views = root["bufferViews"].as_array().map_or(0, Vec::len);
-    let safe = root["extensionsUsed"]
-        .as_array()
-        .into_iter()
-        .flatten()
-        .filter_map(Value::as_str)
-        .all(|e| e.starts_with("KHR_materials_") || SAFE_EXTENSIONS.contains(&e));
-    let mut keep_acc = vec![true; n_acc];
-    if safe {
-        let used = accessors_in_use(&root);
-        for a in root["animations"].as_array().into_iter().flatten() {
-            for s in a["samplers"].as_array().into_iter().flatten() {
-                for k in ["input", "output"] {
-                    if let Some(i) = index(&s[k]).filter(|i| *i < n_acc && !used.contains(i)) {
-                        keep_acc[i] = false;
-                    }
-                }
-            }
-        }
-    }
-    let acc_views = |a: &Value| {
-        [
-            index(&a["bufferView"]),
-            index(&a["sparse"]["indices"]["bufferView"]),
-            index(&a["sparse"]["values"]["bufferView"]),
-        ]
-        .into_iter()
-        .flatten()
-    };
-    let mut keep_view = vec![true; n_views];
-    if safe {
-        let mut kept = BTreeSet::new();
-        let mut dropped = BTreeSet::new();
-        for (i, a) in root["accessors"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .enumerate()
-        {
-            let set = if keep_acc[i] { &mut kept } else { &mut dropped };
-            set.extend(acc_views(a));
-        }
-        for im in root["images"].as_array().into_iter().flatten() {
-            kept.extend(index(&im["bufferView"]));
-        }
-        for v in dropped.difference(&kept) {
-            if let Some(k) = keep_view.get_mut(*v) {
-                *k = false;
-            }
-        }
-    }
-    let renumber = |keep: &[bool]| -> Vec<Option<usize>> {
-        let mut next = 0;
-        keep.iter()
-            .map(|&k| {
-                k.then(|| {
-                    next += 1;
-                    next - 1
-                })
-            })
-            .collect()
-    };
-    let acc_map = renumber(&keep_acc);
-    let view_map = renumber(&keep_view);
-
-    // The kept views' bytes, repacked into one buffer.
     let buffers = root["buffers"].as_array().cloned().unwrap_or_default();
     let mut loaded: Vec<Option<Vec<u8>>> = vec![None; buffers.len()];
     let mut b = Builder {
         bin: Vec::new(),
         views: Vec::new(),
-        accessors: Vec::new(),
+        accessors: root["accessors"].as_array().cloned().unwrap_or_default(),
     };
     let views = root["bufferViews"].as_array().cloned().unwrap_or_default();
     for (vi, v) in views.iter().enumerate() {
-        if !keep_view[vi] {
-            continue;
-        }
         let ptr = format!("/bufferViews/{vi}");
         let bad = |m: String| Error::gltf(src, ptr.clone(), m);
         let bi = index(&v["buffer"])
@@ -397,149 +343,234 @@ pub(crate) fn rebuild(
         out["byteOffset"] = b.views[new]["byteOffset"].clone();
         b.views[new] = out;
     }
-    for (ai, a) in root["accessors"]
+
+    let dir = src.parent().unwrap_or(Path::new("."));
+    for (ii, im) in items_mut(&mut root, "images").enumerate() {
+        let Some(uri) = im["uri"].as_str().map(str::to_string) else {
+            continue;
+        };
+        let (bytes, mime) = if let Some(rest) = uri.strip_prefix("data:") {
+            let (head, body) = rest.split_once(',').unwrap_or((rest, ""));
+            let bytes = if head.ends_with(";base64") {
+                crate::base64::decode(body.as_bytes())
+                    .map_err(|k| format!("invalid base64 at character {} of the data", k + 1))
+            } else {
+                Ok(crate::base64::percent_decode(body).into_bytes())
+            };
+            let mime = head.trim_end_matches(";base64");
+            (bytes, Some(mime.to_string()))
+        } else {
+            let rel = crate::base64::percent_decode(&uri);
+            let file = dir.join(&rel);
+            let bytes =
+                std::fs::read(&file).map_err(|e| format!("cannot read {} ({e})", file.display()));
+            (bytes, mime_of(&rel).map(str::to_string))
+        };
+        let mime = im["mimeType"].as_str().map(str::to_string).or(mime);
+        match (bytes, mime) {
+            (Ok(bytes), Some(mime)) if !mime.is_empty() => {
+                let v = b.view(&bytes, 0);
+                let o = im.as_object_mut().expect("images are objects");
+                o.remove("uri");
+                o.insert("bufferView".into(), json!(v));
+                o.insert("mimeType".into(), json!(mime));
+            }
+            (Err(e), _) => {
+                warnings.push(format!("{file}: /images/{ii}: {e}; its uri is kept as is"))
+            }
+            (Ok(_), _) => warnings.push(format!(
+                "{file}: /images/{ii}: unknown image type of {uri:?}; its uri is kept as is"
+            )),
+        }
+    }
+    Ok(Open { root, b, warnings })
+}
+
+/// Takes the old animations out of the document, with a warning for each channel marey does
+/// not read (an extension's target), which goes with them.
+fn drop_animations(o: &mut Open, src: &Path) {
+    for (ai, a) in o.root["animations"]
         .as_array()
-        .cloned()
-        .unwrap_or_default()
         .into_iter()
+        .flatten()
         .enumerate()
     {
+        for (ci, c) in a["channels"].as_array().into_iter().flatten().enumerate() {
+            let p = c["target"]["path"].as_str().unwrap_or("");
+            if !matches!(p, "translation" | "rotation" | "scale" | "weights") {
+                o.warnings.push(format!(
+                    "{}: /animations/{ai}/channels/{ci}: target path {p:?} is not kept \
+                     (animations are rewritten from the clips)",
+                    src.display()
+                ));
+            }
+        }
+    }
+    if let Some(m) = o.root.as_object_mut() {
+        m.remove("animations");
+    }
+}
+
+/// Finishes an [`Open`] document: drops the accessors nothing refers to any more and the buffer
+/// views only they used (unless an extension marey does not know could refer to them), renumbers
+/// the references, and packs the remaining views into the one buffer.
+fn close(o: Open) -> (Value, Vec<u8>, Vec<String>) {
+    let Open {
+        mut root,
+        b,
+        warnings,
+    } = o;
+    let safe = root["extensionsUsed"]
+        .as_array()
+        .into_iter()
+        .flatten()
+        .filter_map(Value::as_str)
+        .all(|e| e.starts_with("KHR_materials_") || SAFE_EXTENSIONS.contains(&e));
+    let n_acc = b.accessors.len();
+    let keep_acc: Vec<bool> = if safe {
+        let used = accessors_in_use(&root);
+        (0..n_acc).map(|i| used.contains(&i)).collect()
+    } else {
+        vec![true; n_acc]
+    };
+    let acc_views = |a: &Value| {
+        [
+            index(&a["bufferView"]),
+            index(&a["sparse"]["indices"]["bufferView"]),
+            index(&a["sparse"]["values"]["bufferView"]),
+        ]
+        .into_iter()
+        .flatten()
+    };
+    let mut keep_view = vec![!safe; b.views.len()];
+    for (a, _) in b.accessors.iter().zip(&keep_acc).filter(|(_, &k)| k) {
+        for v in acc_views(a) {
+            if let Some(k) = keep_view.get_mut(v) {
+                *k = true;
+            }
+        }
+    }
+    for im in root["images"].as_array().into_iter().flatten() {
+        if let Some(k) = index(&im["bufferView"]).and_then(|v| keep_view.get_mut(v)) {
+            *k = true;
+        }
+    }
+    let renumber = |keep: &[bool]| -> Vec<Option<usize>> {
+        let mut next = 0;
+        keep.iter()
+            .map(|&k| {
+                k.then(|| {
+                    next += 1;
+                    next - 1
+                })
+            })
+            .collect()
+    };
+    let acc_map = renumber(&keep_acc);
+    let view_map = renumber(&keep_view);
+    let remap = |map: &[Option<usize>], v: &mut Value| {
+        if let Some(new) = index(v).and_then(|i| map.get(i).copied().flatten()) {
+            *v = json!(new);
+        }
+    };
+
+    let mut out = Builder {
+        bin: Vec::new(),
+        views: Vec::new(),
+        accessors: Vec::new(),
+    };
+    for (vi, v) in b.views.iter().enumerate() {
+        if !keep_view[vi] {
+            continue;
+        }
+        let start = v["byteOffset"].as_u64().unwrap_or(0) as usize;
+        let len = v["byteLength"].as_u64().unwrap_or(0) as usize;
+        let new = out.view(&b.bin[start..start + len], start);
+        let mut v = v.clone();
+        v["byteOffset"] = out.views[new]["byteOffset"].clone();
+        out.views[new] = v;
+    }
+    for (ai, mut a) in b.accessors.into_iter().enumerate() {
         if !keep_acc[ai] {
             continue;
         }
-        let mut a = a;
         for ptr in [
             "/bufferView",
             "/sparse/indices/bufferView",
             "/sparse/values/bufferView",
         ] {
             if let Some(slot) = a.pointer_mut(ptr) {
-                if let Some(new) = index(slot).and_then(|v| view_map.get(v).copied().flatten()) {
-                    *slot = json!(new);
-                }
+                remap(&view_map, slot);
             }
         }
-        b.accessors.push(a);
+        out.accessors.push(a);
     }
+    for im in items_mut(&mut root, "images") {
+        if let Some(v) = im.get_mut("bufferView") {
+            remap(&view_map, v);
+        }
+    }
+    for_each_accessor_ref(&mut root, &mut |v| remap(&acc_map, v));
 
-    // Images: views renumbered; files beside the source and data URIs embedded as views.
-    let dir = src.parent().unwrap_or(Path::new("."));
-    {
-        for (ii, im) in items_mut(&mut root, "images").enumerate() {
-            if let Some(v) = index(&im["bufferView"]) {
-                im["bufferView"] = json!(view_map.get(v).copied().flatten().unwrap_or(v));
-                continue;
-            }
-            let Some(uri) = im["uri"].as_str().map(str::to_string) else {
-                continue;
-            };
-            let (bytes, mime) = if let Some(rest) = uri.strip_prefix("data:") {
-                let (head, body) = rest.split_once(',').unwrap_or((rest, ""));
-                let bytes = if head.ends_with(";base64") {
-                    crate::base64::decode(body.as_bytes()).map_err(|k| {
-                        Error::gltf(
-                            src,
-                            format!("/images/{ii}/uri"),
-                            format!("invalid base64 at character {} of the data", k + 1),
-                        )
-                    })
-                } else {
-                    Ok(crate::base64::percent_decode(body).into_bytes())
-                };
-                let mime = head.trim_end_matches(";base64");
-                (bytes.map_err(|e| e.to_string()), Some(mime.to_string()))
-            } else {
-                let rel = crate::base64::percent_decode(&uri);
-                let file = dir.join(&rel);
-                let bytes = std::fs::read(&file)
-                    .map_err(|e| format!("cannot read {} ({e})", file.display()));
-                (bytes, mime_of(&rel).map(str::to_string))
-            };
-            let mime = im["mimeType"].as_str().map(str::to_string).or(mime);
-            match (bytes, mime) {
-                (Ok(bytes), Some(mime)) if !mime.is_empty() => {
-                    let v = b.view(&bytes, 0);
-                    let o = im.as_object_mut().expect("images are objects");
-                    o.remove("uri");
-                    o.insert("bufferView".into(), json!(v));
-                    o.insert("mimeType".into(), json!(mime));
-                }
-                (Err(e), _) => {
-                    warnings.push(format!("{file}: /images/{ii}: {e}; its uri is kept as is"))
-                }
-                (Ok(_), _) => warnings.push(format!(
-                    "{file}: /images/{ii}: unknown image type of {uri:?}; its uri is kept as is"
-                )),
-            }
-        }
-    }
-
-    // Accessor references renumbered.
-    let remap = |v: &mut Value| {
-        if let Some(new) = index(v).and_then(|i| acc_map.get(i).copied().flatten()) {
-            *v = json!(new);
-        }
-    };
-    let remap_map = |m: &mut Value| {
-        for v in m.as_object_mut().into_iter().flat_map(|o| o.values_mut()) {
-            remap(v);
-        }
-    };
-    for mesh in items_mut(&mut root, "meshes") {
-        for p in items_mut(mesh, "primitives") {
-            if let Some(a) = p.get_mut("attributes") {
-                remap_map(a);
-            }
-            if p.get("indices").is_some() {
-                remap(&mut p["indices"]);
-            }
-            for t in items_mut(p, "targets") {
-                remap_map(t);
-            }
-        }
-    }
-    for s in items_mut(&mut root, "skins") {
-        if s.get("inverseBindMatrices").is_some() {
-            remap(&mut s["inverseBindMatrices"]);
-        }
-    }
-    for (raw, n) in items_mut(&mut root, "nodes").enumerate() {
-        if let Some(inst) = n.pointer_mut("/extensions/EXT_mesh_gpu_instancing/attributes") {
-            remap_map(inst);
-        }
-        let Some(j) = skeleton.from_raw_index(raw) else {
-            continue;
-        };
-        let rest = skeleton.rest_pose()[j];
-        if let Some(o) = n.as_object_mut() {
-            if !same_rest(o, &rest) {
-                if !rest.is_finite() {
-                    return Err(Error::unsupported(
-                        src,
-                        format!("joint {raw}: rest pose is not finite"),
-                    ));
-                }
-                set_rest(o, &rest);
-            }
-        }
-    }
-
-    // The new animations, their data after everything kept.
-    let anims = animations(&mut b, skeleton, clips, true, &mut warnings)?;
-    let o = root.as_object_mut().expect("checked above");
-    o.remove("animations");
-    if !anims.is_empty() {
-        o.insert("animations".into(), Value::from(anims));
-    }
-    for (k, v) in [("accessors", b.accessors), ("bufferViews", b.views)] {
+    let o = root.as_object_mut().expect("checked on opening");
+    for (k, v) in [("accessors", out.accessors), ("bufferViews", out.views)] {
         o.remove(k);
         if !v.is_empty() {
             o.insert(k.into(), Value::from(v));
         }
     }
     o.remove("buffers");
-    if !b.bin.is_empty() {
-        o.insert("buffers".into(), json!([{ "byteLength": b.bin.len() }]));
+    if !out.bin.is_empty() {
+        o.insert("buffers".into(), json!([{ "byteLength": out.bin.len() }]));
     }
-    Ok(Rebuilt::Document(root, b.bin, warnings))
+    (root, out.bin, warnings)
+}
+
+/// What [`rebuild`] made.
+pub(crate) enum Rebuilt {
+    /// The document, its one binary buffer, and the warnings.
+    Document(Value, Vec<u8>, Vec<String>),
+    /// The skeleton or skins are not the document's, for this reason.
+    NotTheFile(String),
+}
+
+/// The document of `doc` with the animations replaced by `clips` and the rest poses by
+/// `skeleton`'s, and its one binary buffer (see the module documentation);
+/// [`Rebuilt::NotTheFile`] with the reason when `skeleton` or `skins` are not the document's (a
+/// different hierarchy, names or skin joints): the caller then writes a fresh document.
+pub(crate) fn rebuild(
+    doc: &GltfDocument,
+    skeleton: &Skeleton,
+    clips: &[Clip],
+    skins: &[Skin],
+) -> Result<Rebuilt> {
+    let src = doc.path.as_path();
+    let mut o = open(doc)?;
+    if let Some(why) = mismatch(&o.root, skeleton, skins) {
+        return Ok(Rebuilt::NotTheFile(why));
+    }
+    drop_animations(&mut o, src);
+    for (raw, n) in items_mut(&mut o.root, "nodes").enumerate() {
+        let Some(j) = skeleton.from_raw_index(raw) else {
+            continue;
+        };
+        let rest = skeleton.rest_pose()[j];
+        if let Some(node) = n.as_object_mut() {
+            if !same_rest(node, &rest) {
+                if !rest.is_finite() {
+                    return Err(Error::unsupported(
+                        src,
+                        format!("joint {raw}: rest pose is not finite"),
+                    ));
+                }
+                set_rest(node, &rest);
+            }
+        }
+    }
+    let anims = animations(&mut o.b, skeleton, clips, true, &mut o.warnings)?;
+    if !anims.is_empty() {
+        o.root["animations"] = Value::from(anims);
+    }
+    let (root, bin, warnings) = close(o);
+    Ok(Rebuilt::Document(root, bin, warnings))
 }
