@@ -120,16 +120,26 @@ enum Command {
         /// The clip, by name or index (default: the first clip; the rest pose without clips).
         #[arg(long, value_name = "NAME|INDEX")]
         clip: Option<String>,
-        /// Clip time in seconds.
+        /// Clip time in seconds (one pose; not needed for a file without clips).
         #[arg(long, value_name = "T", allow_negative_numbers = true)]
-        time: f64,
+        time: Option<f64>,
+        /// Pose frames at this rate over the clip instead (the end included).
+        #[arg(long, value_name = "F", allow_negative_numbers = true)]
+        fps: Option<f64>,
+        /// With --fps: the first frame's time (default 0).
+        #[arg(long, value_name = "A", allow_negative_numbers = true)]
+        from: Option<f64>,
+        /// With --fps: the last frame's time (default the clip's end).
+        #[arg(long, value_name = "B", allow_negative_numbers = true)]
+        to: Option<f64>,
         /// Skinning method: linear blend, dual quaternion, centres of rotation.
         #[arg(long, value_name = "lbs|dqs|cor", default_value = "lbs")]
         method: String,
         /// Output format (default: a table, or a one-line summary with --out).
         #[arg(long, value_enum)]
         format: Option<Format>,
-        /// Also write the deformed meshes to this .obj, .ply or .glb file (atomically).
+        /// Also write the deformed meshes to this .obj, .ply, .glb or .gltf file (atomically;
+        /// with --fps, one glTF file playing the frames, or one .obj/.ply per frame).
         #[arg(long, value_name = "FILE")]
         out: Option<PathBuf>,
     },
@@ -307,13 +317,21 @@ fn run(command: Command) -> anyhow::Result<()> {
             file,
             clip,
             time,
+            fps,
+            from,
+            to,
             method,
             format,
             out: dest,
         } => skin::run(
             &file,
             clip.as_deref(),
-            time,
+            &skin::Frames {
+                time,
+                fps,
+                from,
+                to,
+            },
             &method,
             format,
             dest.as_deref(),

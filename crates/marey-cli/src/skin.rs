@@ -6,7 +6,10 @@
 //! "normals": [[x, y, z], ...]}]}`, one item per node and primitive in node order, `normals`
 //! empty for a primitive without normals. `--out` writes Wavefront OBJ (one `o node_I_primitive_K`
 //! object each, `v`, `vn`, 1-based `f`), ASCII PLY (every primitive merged; normals when all
-//! have them) or `.glb` (one static mesh per primitive, single precision), atomically.
+//! have them), or `.glb`/`.gltf`: the file's own document with each drawing node's mesh posed,
+//! keeping every attribute (UVs, colours), the indices, materials and textures
+//! ([`marey_io::save_deformed`]), atomically. `--fps F [--from A] [--to B]` poses many frames:
+//! one glTF file whose frames play in turn, or one `.obj`/`.ply` per frame (`x_0000.obj`, ...).
 
 use std::fmt::Write as _;
 use std::io::Write;
@@ -31,25 +34,27 @@ pub struct Posed {
     pub triangles: Vec<[u32; 3]>,
 }
 
-/// Every drawn primitive of `scene` at `time` of `clip` (rest pose for `None`) with `method`.
+/// Every drawn primitive of `scene` at each of `times` of `clip` (rest pose for `None`) with
+/// `method`: one list per time.
 pub fn pose_surfaces(
     scene: &marey_io::Scene,
     path: &Path,
     clip: Option<usize>,
-    time: f64,
+    times: &[f64],
     method: marey::f64::deform::Method,
-) -> Result<Vec<Posed>> {
+) -> Result<Vec<Vec<Posed>>> {
     let surfaces = scene.surfaces().map_err(|e| user_error(path, e))?;
     let clip = clip.map(|c| &scene.clips[c]);
-    let mut out = Vec::with_capacity(surfaces.len());
+    let mut frames: Vec<Vec<Posed>> = times.iter().map(|_| Vec::new()).collect();
     for s in &surfaces {
         let v = s.mesh.num_vertices();
-        let mut positions = vec![Vec3::ZERO; v];
-        let mut normals = vec![Vec3::ZERO; if s.mesh.normals().is_empty() { 0 } else { v }];
+        let nv = if s.mesh.normals().is_empty() { 0 } else { v };
+        let mut positions = vec![Vec3::ZERO; v * times.len()];
+        let mut normals = vec![Vec3::ZERO; nv * times.len()];
         s.deform_times(
             &scene.skeleton,
             clip,
-            &[time],
+            times,
             method,
             &mut positions,
             &mut normals,
@@ -60,15 +65,17 @@ pub fn pose_surfaces(
                 format!("deforming node {} primitive {}: {e}", s.node, s.primitive),
             )
         })?;
-        out.push(Posed {
-            node: s.node,
-            primitive: s.primitive,
-            positions,
-            normals,
-            triangles: s.mesh.triangles().to_vec(),
-        });
+        for (f, frame) in frames.iter_mut().enumerate() {
+            frame.push(Posed {
+                node: s.node,
+                primitive: s.primitive,
+                positions: positions[f * v..(f + 1) * v].to_vec(),
+                normals: normals[f * nv..(f + 1) * nv].to_vec(),
+                triangles: s.mesh.triangles().to_vec(),
+            });
+        }
     }
-    Ok(out)
+    Ok(frames)
 }
 
 fn rows(v: &[Vec3]) -> Result<String> {
@@ -187,20 +194,84 @@ fn table(posed: &[Posed], out: &mut impl Write) -> Result<()> {
     Ok(())
 }
 
+/// Which times `marey skin` poses: `--time T`, or `--fps F` from `--from` (default 0) to `--to`
+/// (default the clip's end) with the end included; neither: the rest pose of a file without
+/// clips.
+pub struct Frames {
+    /// `--time`.
+    pub time: Option<f64>,
+    /// `--fps`.
+    pub fps: Option<f64>,
+    /// `--from`.
+    pub from: Option<f64>,
+    /// `--to`.
+    pub to: Option<f64>,
+}
+
+impl Frames {
+    fn times(&self, scene: &marey_io::Scene, path: &Path, clip: Option<usize>) -> Result<Vec<f64>> {
+        let duration = clip.map_or(0.0, |c| scene.clips[c].duration());
+        match (self.time, self.fps) {
+            (Some(_), Some(_)) => Err(user_error(path, "give --time or --fps, not both")),
+            (Some(t), None) => {
+                if self.from.is_some() || self.to.is_some() {
+                    return Err(user_error(
+                        path,
+                        "--from and --to go with --fps, not --time",
+                    ));
+                }
+                check_time(path, t)?;
+                Ok(vec![t])
+            }
+            (None, Some(fps)) => {
+                let dt = crate::frame_time(path, Some(fps))?.unwrap_or(1.0);
+                let from = self.from.unwrap_or(0.0);
+                let to = self.to.unwrap_or(duration);
+                check_time(path, from)?;
+                check_time(path, to)?;
+                if to < from {
+                    return Err(user_error(
+                        path,
+                        format!("--from {from} is after --to {to}"),
+                    ));
+                }
+                let times = marey_io::frame_times(to - from, dt, path).map_err(crate::io_error)?;
+                Ok(times.into_iter().map(|t| from + t).collect())
+            }
+            (None, None) if clip.is_none() => Ok(vec![0.0]),
+            (None, None) => Err(user_error(
+                path,
+                "give --time T (one pose) or --fps F (frames over the clip)",
+            )),
+        }
+    }
+}
+
+/// `dest` for frame `f` of `n`: `dest` itself for one frame, else `<stem>_<f>.<ext>` beside
+/// it, `f` with as many digits as the last frame's (at least four).
+fn frame_path(dest: &Path, f: usize, n: usize) -> std::path::PathBuf {
+    if n == 1 {
+        return dest.to_path_buf();
+    }
+    let width = (n - 1).to_string().len().max(4);
+    let stem = dest.file_stem().unwrap_or_default().to_string_lossy();
+    let ext = dest.extension().unwrap_or_default().to_string_lossy();
+    dest.with_file_name(format!("{stem}_{f:0width$}.{ext}"))
+}
+
 /// Runs `marey skin`.
 pub fn run(
     path: &Path,
     clip: Option<&str>,
-    time: f64,
+    frames: &Frames,
     method: &str,
     format: Option<Format>,
     dest: Option<&Path>,
     out: &mut impl Write,
 ) -> Result<()> {
-    check_time(path, time)?;
     let method = marey_io::method_from_name(method).map_err(|m| user_error(path, m))?;
     let ext = match dest {
-        Some(d) => Some(check_extension(d, &["obj", "ply", "glb"])?),
+        Some(d) => Some(check_extension(d, &["obj", "ply", "glb", "gltf"])?),
         None => None,
     };
     let scene = load(path)?;
@@ -208,45 +279,87 @@ pub fn run(
         return Err(user_error(path, "the file has no meshes to deform"));
     }
     let clip = pick_clip(&scene, path, clip)?;
-    let posed = pose_surfaces(&scene, path, clip, time, method)?;
+    let times = frames.times(&scene, path, clip)?;
+    let posed = pose_surfaces(&scene, path, clip, &times, method)?;
     if let (Some(d), Some(ext)) = (dest, ext) {
+        if marey_io::same_file(path, d) {
+            return Err(user_error(d, "is the input file: refusing to overwrite it"));
+        }
         let name = clip.map_or("(rest pose)".to_string(), |c| {
             scene.clips[c].name().to_string()
         });
-        let bytes = match ext.as_str() {
-            "obj" => obj(&posed, path, &name, time).into_bytes(),
-            "ply" => ply(&posed, path).into_bytes(),
+        match ext.as_str() {
+            "obj" | "ply" => {
+                for (f, (frame, &t)) in posed.iter().zip(&times).enumerate() {
+                    let bytes = if ext == "obj" {
+                        obj(frame, path, &name, t).into_bytes()
+                    } else {
+                        ply(frame, path).into_bytes()
+                    };
+                    marey_io::write_atomic(&frame_path(d, f, times.len()), &bytes)
+                        .map_err(crate::io_error)?;
+                }
+            }
             _ => {
-                let names: Vec<String> = posed
+                let frames: Vec<(f64, Vec<marey_io::PosedPrimitive<'_>>)> = posed
                     .iter()
-                    .map(|p| format!("node_{}_primitive_{}", p.node, p.primitive))
-                    .collect();
-                let meshes: Vec<marey_io::StaticMesh<'_>> = posed
-                    .iter()
-                    .zip(&names)
-                    .map(|(p, name)| marey_io::StaticMesh {
-                        name,
-                        positions: &p.positions,
-                        normals: &p.normals,
-                        triangles: &p.triangles,
+                    .zip(&times)
+                    .map(|(frame, &t)| {
+                        let prims = frame
+                            .iter()
+                            .map(|p| marey_io::PosedPrimitive {
+                                node: p.node,
+                                primitive: p.primitive,
+                                positions: &p.positions,
+                                normals: &p.normals,
+                            })
+                            .collect();
+                        (t, prims)
                     })
                     .collect();
-                marey_io::static_meshes_to_glb(&meshes, d).map_err(crate::io_error)?
+                let w = marey_io::save_deformed(d, &scene, &frames, &Default::default())
+                    .map_err(crate::io_error)?;
+                for w in w {
+                    eprintln!("marey: note: {}", w.replace('\n', " "));
+                }
             }
-        };
-        marey_io::write_atomic(d, &bytes).map_err(crate::io_error)?;
+        }
     }
     match (format, dest) {
-        (Some(Format::Json), _) => out.write_all(json(&posed)?.as_bytes())?,
-        (Some(Format::Table), _) | (None, None) => table(&posed, out)?,
+        (Some(Format::Json), _) if times.len() == 1 => {
+            out.write_all(json(&posed[0])?.as_bytes())?;
+        }
+        (Some(Format::Json), _) => {
+            out.write_all(b"{\"frames\": [")?;
+            for (f, (frame, t)) in posed.iter().zip(&times).enumerate() {
+                let meshes = json(frame)?;
+                let body = meshes.trim_end().trim_start_matches('{');
+                let sep = if f > 0 { ", " } else { "" };
+                write!(out, "{sep}{{\"time\": {t}, {body}")?;
+            }
+            out.write_all(b"]}\n")?;
+        }
+        (Some(Format::Table), _) | (None, None) => {
+            for (frame, t) in posed.iter().zip(&times) {
+                if times.len() > 1 {
+                    writeln!(out, "# time {t} s")?;
+                }
+                table(frame, out)?;
+            }
+        }
         (None, Some(d)) => {
-            let v: usize = posed.iter().map(|p| p.positions.len()).sum();
-            let f: usize = posed.iter().map(|p| p.triangles.len()).sum();
+            let v: usize = posed[0].iter().map(|p| p.positions.len()).sum();
+            let f: usize = posed[0].iter().map(|p| p.triangles.len()).sum();
             writeln!(
                 out,
-                "{}: {} primitives, {v} vertices, {f} triangles",
+                "{}: {} primitives, {v} vertices, {f} triangles{}",
                 d.display(),
-                posed.len()
+                posed[0].len(),
+                if times.len() > 1 {
+                    format!(", {} frames", times.len())
+                } else {
+                    String::new()
+                }
             )?;
         }
     }

@@ -50,8 +50,8 @@ pub use convert::{
 pub use deform::{method_from_name, Placement, Surface, METHOD_NAMES};
 pub use error::{Error, Result};
 pub use gltf::{
-    load_gltf, load_gltf_bytes, save_gltf, static_meshes_to_glb, GltfDocument, GltfWriteOptions,
-    StaticMesh,
+    load_gltf, load_gltf_bytes, save_deformed, save_gltf, GltfDocument, GltfWriteOptions,
+    PosedPrimitive,
 };
 pub use mesh::{Influences, Mesh, MorphTarget, Primitive, Topology, WEIGHT_SUM_TOLERANCE};
 pub use scene::{MeshInstance, Scene, SceneRoots, Source};

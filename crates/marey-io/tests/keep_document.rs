@@ -496,3 +496,98 @@ fn bvh_output_names_what_it_drops() {
         "{w:?}"
     );
 }
+
+/// Posed meshes written from the source document: CesiumMan's UVs, indices, material and
+/// texture come back byte for byte, positions and normals are the posed ones (to f32), and with
+/// several frames the STEP animation shows exactly the frame of each time.
+#[test]
+fn posed_meshes_keep_attributes_and_material() {
+    let Some(data) = common::data_dir() else {
+        return;
+    };
+    let src = data.join("khronos-sample-models/via-ozz-animation/cesium_man.gltf");
+    let dir = common::scratch("keep-posed");
+    let scene = marey_io::load(&src).unwrap();
+    let surfaces = scene.surfaces().unwrap();
+    assert_eq!(surfaces.len(), 1);
+    let s = &surfaces[0];
+    let v = s.mesh.num_vertices();
+    let times = [0.0, 0.4, 0.8];
+    let mut pos = vec![marey::f64::Vec3::ZERO; v * times.len()];
+    let mut nrm = pos.clone();
+    let method = marey_io::method_from_name("lbs").unwrap();
+    s.deform_times(
+        &scene.skeleton,
+        Some(&scene.clips[0]),
+        &times,
+        method,
+        &mut pos,
+        &mut nrm,
+    )
+    .unwrap();
+    let source = kept_parts(&src);
+    let src_prim = &source["meshes"][0]["primitives"][0];
+    for n in [1, 3] {
+        let frames: Vec<(f64, Vec<marey_io::PosedPrimitive<'_>>)> = (0..n)
+            .map(|f| {
+                let f = if n == 1 { 2 } else { f };
+                let prim = marey_io::PosedPrimitive {
+                    node: s.node,
+                    primitive: s.primitive,
+                    positions: &pos[f * v..(f + 1) * v],
+                    normals: &nrm[f * v..(f + 1) * v],
+                };
+                (times[f], vec![prim])
+            })
+            .collect();
+        for ext in ["glb", "gltf"] {
+            let out = dir.join(format!("posed{n}.{ext}"));
+            let w = marey_io::save_deformed(&out, &scene, &frames, &Default::default()).unwrap();
+            assert!(w.iter().any(|w| w.contains("JOINTS_0, WEIGHTS_0")), "{w:?}");
+            let got = kept_parts(&out);
+            for k in ["materials", "textures", "images", "samplers"] {
+                assert!(got[k] == source[k], "{k} differs");
+            }
+            assert_eq!(got["meshes"].as_array().unwrap().len(), n);
+            let back = marey_io::load(&out).unwrap();
+            for (m, (_, prims)) in frames.iter().enumerate() {
+                let p = &got["meshes"][m]["primitives"][0];
+                assert!(p["attributes"]["TEXCOORD_0"] == src_prim["attributes"]["TEXCOORD_0"]);
+                assert!(p["indices"] == src_prim["indices"]);
+                assert_eq!(p["material"], src_prim["material"]);
+                assert!(p["attributes"].get("JOINTS_0").is_none());
+                let bp = &back.meshes[m].primitives[0];
+                for (a, b) in bp.positions.iter().zip(prims[0].positions) {
+                    assert_eq!(*a, b.to_array().map(|x| f64::from(x as f32)));
+                }
+                for (a, b) in bp.normals.iter().zip(prims[0].normals) {
+                    assert_eq!(*a, b.to_array().map(|x| f64::from(x as f32)));
+                }
+            }
+            if n > 1 {
+                // At each frame's time exactly its group node is shown.
+                let clip = &back.clips[0];
+                let rest = back.skeleton.rest_pose();
+                for (f, &t) in times.iter().enumerate() {
+                    // Key times are stored in single precision.
+                    let mut pose = rest.to_vec();
+                    clip.sample(f64::from(t as f32), rest, &mut pose).unwrap();
+                    let shown: Vec<usize> = (0..back.skeleton.num_joints())
+                        .filter(|&j| back.skeleton.children(j).next().is_some())
+                        .filter(|&j| pose[j].scale == marey::f64::Vec3::ONE)
+                        .collect();
+                    let group = (0..back.skeleton.num_joints())
+                        .find(|&j| {
+                            let name = back.skeleton.name(j).unwrap_or("");
+                            name.starts_with(&format!("frame {f} "))
+                        })
+                        .unwrap();
+                    assert_eq!(shown, [group], "t = {t}");
+                }
+            }
+            if let Some(script) = validator() {
+                assert_eq!(issues(&script, &out), (0, 0), "{n} frames, .{ext}");
+            }
+        }
+    }
+}

@@ -574,3 +574,190 @@ pub(crate) fn rebuild(
     let (root, bin, warnings) = close(o);
     Ok(Rebuilt::Document(root, bin, warnings))
 }
+
+/// One drawn primitive of a frame, posed: world-space positions and unit normals (empty when
+/// the primitive has none), as [`Surface::deform_times`](crate::Surface::deform_times) gives
+/// them.
+#[derive(Clone, Copy, Debug)]
+pub struct PosedPrimitive<'a> {
+    /// The node that draws it (glTF node index).
+    pub node: usize,
+    /// The primitive's index in the node's mesh.
+    pub primitive: usize,
+    /// World-space positions, one per vertex of the primitive.
+    pub positions: &'a [Vec3],
+    /// World-space unit normals, one per vertex, or empty.
+    pub normals: &'a [Vec3],
+}
+
+/// The document of `doc` with its drawn primitives replaced by posed ones: for each frame
+/// (time, primitives), one mesh per drawing node whose primitives keep every attribute, the
+/// indices, material, mode and extras of the source's, with `POSITION` and `NORMAL` the posed
+/// ones; skins, joint influences, morph targets (applied) and tangents (not deformed) are left
+/// out. The nodes are flat, in world space. With several frames, each frame's nodes hang under
+/// a group node made visible (scale 1, else 0) by a STEP animation during its frame: vertex
+/// animation without morph targets, which every glTF viewer plays.
+/// Errors name `dest`, the file being written.
+pub(crate) fn deformed(
+    doc: &GltfDocument,
+    frames: &[(f64, Vec<PosedPrimitive<'_>>)],
+    dest: &Path,
+) -> Result<(Value, Vec<u8>, Vec<String>)> {
+    let src = doc.path.as_path();
+    let mut o = open(doc)?;
+    let nodes = o.root["nodes"].as_array().cloned().unwrap_or_default();
+    let meshes = o.root["meshes"].as_array().cloned().unwrap_or_default();
+    let mut out_nodes: Vec<Value> = Vec::new();
+    let mut out_meshes: Vec<Value> = Vec::new();
+    let mut roots = Vec::new();
+    let mut dropped = BTreeSet::new();
+    let f32s = |v: &[Vec3]| -> Vec<f32> {
+        v.iter()
+            .flat_map(|p| p.to_array().map(|x| x as f32))
+            .collect()
+    };
+    for (f, (time, posed)) in frames.iter().enumerate() {
+        let mut children = Vec::new();
+        let mut k = 0;
+        while k < posed.len() {
+            let node = posed[k].node;
+            let end = k + posed[k..].iter().take_while(|p| p.node == node).count();
+            let bad = |m: String| Error::unsupported(dest, format!("frame {f}, node {node}: {m}"));
+            let sn = nodes.get(node).ok_or_else(|| bad("no such node".into()))?;
+            let sm = index(&sn["mesh"])
+                .and_then(|m| meshes.get(m))
+                .ok_or_else(|| bad("draws no mesh".into()))?;
+            let mut prims = Vec::new();
+            for p in &posed[k..end] {
+                let mut sp = sm["primitives"]
+                    .get(p.primitive)
+                    .cloned()
+                    .ok_or_else(|| bad(format!("no primitive {}", p.primitive)))?;
+                let count = index(&sp["attributes"]["POSITION"])
+                    .and_then(|a| o.b.accessors.get(a))
+                    .and_then(|a| a["count"].as_u64());
+                if count != Some(p.positions.len() as u64)
+                    || !(p.normals.is_empty() || p.normals.len() == p.positions.len())
+                {
+                    return Err(bad(format!(
+                        "primitive {}: {} posed positions and {} normals, expected {} of each \
+                         (or no normals)",
+                        p.primitive,
+                        p.positions.len(),
+                        p.normals.len(),
+                        count.unwrap_or(0)
+                    )));
+                }
+                if p.positions.iter().chain(p.normals).any(|v| !v.is_finite()) {
+                    return Err(bad(format!(
+                        "primitive {}: a posed vertex is not finite",
+                        p.primitive
+                    )));
+                }
+                let attrs = sp["attributes"].as_object_mut().expect("has POSITION");
+                attrs.retain(|name, _| {
+                    let gone = name == "TANGENT"
+                        || name.starts_with("JOINTS_")
+                        || name.starts_with("WEIGHTS_");
+                    if gone {
+                        dropped.insert(name.clone());
+                    }
+                    !gone && name != "POSITION" && name != "NORMAL"
+                });
+                let pos = o.b.accessor(&f32s(p.positions), "VEC3", 3, true);
+                o.b.views.last_mut().expect("just added")["target"] = json!(34962);
+                attrs.insert("POSITION".into(), json!(pos));
+                if !p.normals.is_empty() {
+                    let n = o.b.accessor(&f32s(p.normals), "VEC3", 3, false);
+                    o.b.views.last_mut().expect("just added")["target"] = json!(34962);
+                    attrs.insert("NORMAL".into(), json!(n));
+                }
+                if let Some(m) = sp.as_object_mut() {
+                    if m.remove("targets").is_some() {
+                        dropped.insert("morph targets".to_string());
+                    }
+                }
+                prims.push(sp);
+            }
+            let mut mesh = serde_json::Map::new();
+            let mut n = serde_json::Map::new();
+            for (from, to) in [(sm, &mut mesh), (sn, &mut n)] {
+                for key in ["name", "extras"] {
+                    if let Some(v) = from.get(key) {
+                        to.insert(key.into(), v.clone());
+                    }
+                }
+            }
+            mesh.insert("primitives".into(), Value::from(prims));
+            out_meshes.push(Value::Object(mesh));
+            n.insert("mesh".into(), json!(out_meshes.len() - 1));
+            out_nodes.push(Value::Object(n));
+            children.push(out_nodes.len() - 1);
+            k = end;
+        }
+        if frames.len() == 1 {
+            roots = children;
+        } else {
+            out_nodes.push(json!({"name": format!("frame {f} ({time} s)"), "children": children}));
+            roots.push(out_nodes.len() - 1);
+        }
+    }
+    let mut anims = Vec::new();
+    if frames.len() > 1 {
+        let times: Vec<f64> = frames.iter().map(|(t, _)| *t).collect();
+        let (mut samplers, mut channels) = (Vec::new(), Vec::new());
+        for (f, &group) in roots.iter().enumerate() {
+            // Keys where the frame appears and where it goes: hidden before (from the first
+            // frame's time), shown during, hidden from the next frame on.
+            let mut keys: Vec<(f64, f32)> = Vec::new();
+            if f > 0 {
+                keys.push((times[0], 0.0));
+            }
+            keys.push((times[f], 1.0));
+            if f + 1 < times.len() {
+                keys.push((times[f + 1], 0.0));
+            }
+            let t: Vec<f32> = keys.iter().map(|k| k.0 as f32).collect();
+            if t.windows(2).any(|w| w[1] <= w[0]) {
+                return Err(Error::unsupported(
+                    dest,
+                    format!("frame times {times:?} are not increasing in single precision"),
+                ));
+            }
+            let v: Vec<f32> = keys.iter().flat_map(|k| [k.1; 3]).collect();
+            let input = o.b.accessor(&t, "SCALAR", 1, true);
+            let output = o.b.accessor(&v, "VEC3", 3, false);
+            samplers.push(json!({"input": input, "output": output, "interpolation": "STEP"}));
+            channels.push(json!({"sampler": f, "target": {"node": group, "path": "scale"}}));
+        }
+        anims.push(json!({"name": "frames", "samplers": samplers, "channels": channels}));
+    }
+    let root = o.root.as_object_mut().expect("checked on opening");
+    for k in [
+        "animations",
+        "skins",
+        "cameras",
+        "nodes",
+        "meshes",
+        "scenes",
+        "scene",
+    ] {
+        root.remove(k);
+    }
+    root.insert("nodes".into(), Value::from(out_nodes));
+    root.insert("meshes".into(), Value::from(out_meshes));
+    root.insert("scenes".into(), json!([{ "nodes": roots }]));
+    root.insert("scene".into(), json!(0));
+    if !anims.is_empty() {
+        root.insert("animations".into(), Value::from(anims));
+    }
+    if !dropped.is_empty() {
+        let list: Vec<String> = dropped.into_iter().collect();
+        o.warnings.push(format!(
+            "{}: the posed meshes leave out {} (applied, or not deformed by marey)",
+            src.display(),
+            list.join(", ")
+        ));
+    }
+    Ok(close(o))
+}

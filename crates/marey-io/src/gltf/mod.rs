@@ -29,12 +29,14 @@
 //!
 //! [`save_gltf`] writes a skeleton, its clips and skins as `.glb` (one binary chunk) or `.gltf`
 //! (JSON plus a `.bin` beside it, or everything in a data URI), atomically, in a form the Khronos
-//! glTF-Validator accepts without errors.
+//! glTF-Validator accepts without errors. A scene read from glTF keeps its [`GltfDocument`], and
+//! [`crate::save`] writes that back with only the animations replaced, so that meshes,
+//! materials, textures, skins and extras survive a conversion; [`save_deformed`] writes the
+//! same document's meshes posed (one frame or a sequence).
 
 mod accessor;
 mod document;
 mod mesh;
-mod mesh_write;
 mod read;
 mod write;
 
@@ -43,9 +45,8 @@ use std::path::Path;
 use crate::error::Result;
 use crate::scene::Scene;
 
-pub use document::GltfDocument;
-pub(crate) use document::{rebuild, Rebuilt};
-pub use mesh_write::{static_meshes_to_glb, StaticMesh};
+pub(crate) use document::{deformed, rebuild, Rebuilt};
+pub use document::{GltfDocument, PosedPrimitive};
 pub(crate) use write::write_document;
 pub use write::{save_gltf, to_glb, GltfWriteOptions};
 
@@ -68,4 +69,32 @@ pub fn load_gltf(path: impl AsRef<Path>) -> Result<Scene> {
 /// As [`load_gltf`].
 pub fn load_gltf_bytes(bytes: &[u8], path: impl AsRef<Path>) -> Result<Scene> {
     read::load_bytes(bytes, path.as_ref())
+}
+
+/// Writes the drawn meshes of `scene` posed, one frame or several, to `path` (`.glb` or
+/// `.gltf`), from the glTF document the scene was read from, so that every attribute (UVs,
+/// colours), the indices, materials and textures are kept (see [`PosedPrimitive`]: one mesh per
+/// drawing node and frame, in world space; several frames play as a STEP animation of the
+/// frames' visibility). Returns the warnings (what was left out: skins, morph targets, tangents).
+///
+/// # Errors
+/// [`Error::Unsupported`](crate::Error::Unsupported) when the scene has no glTF document, for a
+/// primitive posed with another vertex count, non-finite vertices, or frame times that are not
+/// increasing in single precision; I/O errors.
+pub fn save_deformed(
+    path: impl AsRef<Path>,
+    scene: &Scene,
+    frames: &[(f64, Vec<PosedPrimitive<'_>>)],
+    options: &GltfWriteOptions,
+) -> Result<Vec<String>> {
+    let path = path.as_ref();
+    let Some(doc) = &scene.document else {
+        return Err(crate::Error::unsupported(
+            path,
+            "posed meshes are written from the glTF file they were read from; this scene has none",
+        ));
+    };
+    let (json, bin, warnings) = deformed(doc, frames, path)?;
+    write_document(path, json, bin, options)?;
+    Ok(warnings)
 }
