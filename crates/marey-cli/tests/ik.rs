@@ -315,6 +315,32 @@ fn bake_holds_the_fox_foot_on_the_target_on_every_frame() {
     let _ = std::fs::remove_dir_all(&dir);
 }
 
+/// Fox's default clip (Survey) ends on the f32 time 3.4166667461395264 s, next to frame 82 at
+/// 24 fps (3.4166666666666665 s): the bake must not make two keys equal in single precision.
+#[test]
+fn bake_on_the_default_clip_ending_on_an_f32_time() {
+    let Some(fox) = data(FOX) else { return };
+    let fox = fox.to_str().unwrap();
+    let dir = tmpdir("ik-bake-survey");
+    let out = dir.join("p.glb");
+    let out = out.to_str().unwrap();
+    let mut args = vec![
+        "ik", fox, "--chain", "#18", "#20", "--target", "7", "35", "-40",
+    ];
+    args.extend(["--bake", out]);
+    ok(&args);
+    let (_, baked) = json(&[
+        "sample",
+        out,
+        "--time",
+        "3.4166667461395264",
+        "--format",
+        "json",
+    ]);
+    assert_eq!(baked["clip"], "Survey");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn table_format() {
     let Some(fox) = data(FOX) else { return };

@@ -288,3 +288,42 @@ fn invalid_bakes() {
         assert!(bake(&skeleton, &clip, &short, &plant, &bad).is_err());
     }
 }
+
+/// A clip read from glTF ends on a single-precision time: Fox's Survey ends at 82/24 s stored
+/// as f32, 3.4166667461395264 s, while frame 82 at 24 fps is 3.4166666666666665 s. The baked
+/// frames must end on the clip's own end time and stay distinct once saved as f32 key times.
+#[test]
+fn baked_times_end_on_the_clip_end_and_stay_distinct_in_f32() {
+    let (skeleton, _, chain) = leg();
+    for (frames, rate) in [(82.0, 24.0), (30.0, 30.0), (10.0, 20.0)] {
+        let end = f64::from((frames / rate) as f32);
+        let raw = RawClip {
+            name: "survey".into(),
+            rotations: vec![RawTrack {
+                joint: 1,
+                interpolation: Interpolation::Linear,
+                times: vec![0.0, end],
+                values: vec![Quat::from_rotation_x(-0.4), Quat::from_rotation_x(0.4)],
+            }],
+            ..RawClip::default()
+        };
+        let (clip, _) = Clip::from_raw(&raw, &skeleton).unwrap();
+        let goal = BakeGoal::Plant {
+            start: 0.0,
+            end,
+            position: None,
+        };
+        let options = BakeOptions {
+            frame_rate: rate,
+            ..BakeOptions::default()
+        };
+        let baked = bake(&skeleton, &clip, &chain, &goal, &options).unwrap();
+        let t = &baked.times;
+        assert_eq!(t.len(), frames as usize + 1, "{frames} frames at {rate}");
+        assert_eq!(*t.last().unwrap(), clip.duration());
+        for f in 0..t.len() - 1 {
+            assert_eq!(t[f], f as f64 / rate);
+            assert!((t[f] as f32) < (t[f + 1] as f32), "frames {f}, {}", f + 1);
+        }
+    }
+}
