@@ -1,4 +1,5 @@
-//! `marey`: the command line.
+//! `marey`: the command line, as a library ([`main_with_args`]) that the `marey` binary and the
+//! Python package's `marey` command call.
 //!
 //! - `marey demo` prints the lecture's interpolation chapter worked out by the engine: the quiz
 //!   rotations, lerp against slerp, and a Hermite curve with its velocity.
@@ -340,18 +341,39 @@ fn run(command: Command) -> anyhow::Result<()> {
     }
 }
 
-fn main() {
-    // A bug must still end in one line, not a backtrace.
+/// Runs the command line on `args` (the program name first, as `std::env::args_os` gives them)
+/// and returns the exit status: 0 on success, 1 on a user error (one line `marey: <file>:
+/// <problem>` on stderr), 2 when `marey ik` did not reach its target. Output goes to this
+/// process's stdout and stderr; the `marey` binary and the Python package's `marey` command both
+/// call this.
+pub fn main_with_args<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    // A bug must still end in one line, not a backtrace (the previous hook is restored after,
+    // for callers such as Python that have their own).
+    let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(|info| {
         let msg = info.to_string().replace('\n', " ");
         eprintln!("marey: internal error: {msg}");
     }));
-    let cli = match Cli::try_parse() {
+    let status = run_args(args);
+    std::panic::set_hook(previous);
+    status
+}
+
+fn run_args<I, T>(args: I) -> i32
+where
+    I: IntoIterator<Item = T>,
+    T: Into<std::ffi::OsString> + Clone,
+{
+    let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {
             // --help, --version
             let _ = e.print();
-            std::process::exit(0);
+            return 0;
         }
         Err(e) => {
             // clap's message without its usage and tip lines, on one line.
@@ -369,24 +391,25 @@ fn main() {
             let body = body.join(" ");
             let body = body.strip_prefix("error: ").unwrap_or(&body);
             eprintln!("marey: {body} (see marey --help)");
-            std::process::exit(1);
+            return 1;
         }
     };
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli.command)));
     match result {
-        Ok(Ok(())) => {}
+        Ok(Ok(())) => 0,
         Ok(Err(error))
             if error
                 .downcast_ref::<std::io::Error>()
                 .is_some_and(|e| e.kind() == std::io::ErrorKind::BrokenPipe) =>
         {
             // The reader went away (`marey sample ... | head`): not an error.
+            0
         }
         Ok(Err(error)) => {
             let msg = format!("{error:#}").replace('\n', " ");
             eprintln!("marey: {msg}");
-            std::process::exit(1);
+            1
         }
-        Err(_) => std::process::exit(1),
+        Err(_) => 1,
     }
 }
