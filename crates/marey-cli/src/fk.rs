@@ -1,8 +1,9 @@
 //! `marey fk`: world positions of every joint on every frame of a clip.
 //!
-//! Frames are at `0, dt, 2 dt, ...` over `[0, duration]` (a last frame within a thousandth of a
-//! frame past the end included), `dt = 1 / fps` or the clip's natural frame time (BVH's frame
-//! time; a baked clip's key spacing). Joints are every node of the file in node-index order.
+//! Frames are at `i / fps` seconds from 0 while before the clip's end, then the end itself (a
+//! frame within a thousandth of a frame of the end gives way to it), `fps` as given or the
+//! clip's natural rate (BVH's frame time; a baked clip's key spacing). Times print as the
+//! shortest decimal that reads back as the same number ([`crate::seconds`]). Joints are every node of the file in node-index order.
 //!
 //! - `.npy`: NPY 1.0, `'<f8'`, shape `(frames, joints, 3)`, C order.
 //! - `.csv`: a header `frame,time,<name>.x,<name>.y,<name>.z,...` (`#N` for unnamed nodes), then
@@ -22,7 +23,9 @@ use marey::f64::anim::{local_to_model_batch, Transform};
 use marey::f64::Mat4;
 use serde_json::json;
 
-use crate::{check_extension, display_name, frame_time, io_error, load, pick_clip, user_error};
+use crate::{
+    check_extension, display_name, frame_time, io_error, load, pick_clip, seconds, user_error,
+};
 
 /// Frames per progress step.
 const CHUNK: usize = 256;
@@ -34,16 +37,28 @@ const LONG_WORK: usize = 200_000;
 pub struct Positions {
     /// Frame times, seconds.
     pub times: Vec<f64>,
+    /// Frames per second (the spacing of `times` but the last).
+    pub rate: f64,
     /// Number of joints.
     pub joints: usize,
     /// The positions.
     pub values: Vec<f64>,
 }
 
-/// The frame times `0, dt, ...` covering `[0, duration]`, as marey-io samples them.
-fn frame_times(duration: f64, dt: f64) -> Vec<f64> {
-    let n = ((duration / dt) + 1e-3).floor() as usize + 1;
-    (0..n).map(|f| f as f64 * dt).collect()
+/// The frame times of a clip `duration` seconds long at `rate` frames per second: `i / rate`
+/// (a division, so that 0.6 prints as `0.6`, not `6 * 0.1 = 0.6000000000000001`) while more
+/// than a thousandth of a frame before the end, then `duration` itself as the last frame.
+#[must_use]
+pub fn frame_times(duration: f64, rate: f64) -> Vec<f64> {
+    let n = (duration * rate + 1e-3).floor().max(0.0) as usize;
+    let mut times: Vec<f64> = (0..=n)
+        .map(|i| i as f64 / rate)
+        .take_while(|&t| t == 0.0 || (duration - t) * rate > 1e-3)
+        .collect();
+    if duration > 0.0 {
+        times.push(duration);
+    }
+    times
 }
 
 /// World positions of every joint of `scene` over clip `clip` (rest pose, one frame, for `None`).
@@ -51,26 +66,28 @@ pub fn positions(
     scene: &marey_io::Scene,
     path: &Path,
     clip: Option<usize>,
-    dt: Option<f64>,
+    fps: Option<f64>,
 ) -> Result<Positions> {
     let sk = &scene.skeleton;
     let nj = sk.num_joints();
-    let times = match clip {
-        None => vec![0.0],
+    let (times, rate) = match clip {
+        None => (vec![0.0], 0.0),
         Some(c) => {
             let clip = &scene.clips[c];
-            let dt = dt.unwrap_or_else(|| marey_io::convert::natural_frame_time(scene, clip));
-            let frames = (clip.duration() / dt) + 1.0;
+            let rate =
+                fps.unwrap_or_else(|| 1.0 / marey_io::convert::natural_frame_time(scene, clip));
+            let frames = clip.duration() * rate + 2.0;
             if !(frames.is_finite() && frames <= 10_000_000.0) {
                 return Err(user_error(
                     path,
                     format!(
-                        "{frames:.0} frames at {dt} s over {} s is too many",
-                        clip.duration()
+                        "{frames:.0} frames at {} fps over {} s is too many",
+                        rate,
+                        seconds(clip.duration())
                     ),
                 ));
             }
-            frame_times(clip.duration(), dt)
+            (frame_times(clip.duration(), rate), rate)
         }
     };
     let nf = times.len();
@@ -116,6 +133,7 @@ pub fn positions(
     bar.finish_and_clear();
     Ok(Positions {
         times,
+        rate,
         joints: nj,
         values,
     })
@@ -159,10 +177,10 @@ fn csv_field(s: &str) -> String {
 /// Runs `marey fk`.
 pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Result<()> {
     let ext = check_extension(dest, &["npy", "csv", "json"])?;
-    let dt = frame_time(path, fps)?;
+    frame_time(path, fps)?;
     let scene = load(path)?;
     let clip = pick_clip(&scene, path, clip)?;
-    let p = positions(&scene, path, clip, dt)?;
+    let p = positions(&scene, path, clip, fps)?;
     let sk = &scene.skeleton;
     let nj = p.joints;
     let nf = p.times.len();
@@ -185,7 +203,7 @@ pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Re
             }
             s.push('\n');
             for (f, t) in p.times.iter().enumerate() {
-                write!(s, "{f},{t}")?;
+                write!(s, "{f},{}", seconds(*t))?;
                 for v in &p.values[f * nj * 3..(f + 1) * nj * 3] {
                     write!(s, ",{v}")?;
                 }
@@ -215,7 +233,7 @@ pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Re
                         .collect()
                 })
                 .collect();
-            let frame_time = if nf > 1 { p.times[1] - p.times[0] } else { 0.0 };
+            let frame_time = if nf > 1 { 1.0 / p.rate } else { 0.0 };
             let doc = json!({
                 "clip": clip.map(|c| scene.clips[c].name()),
                 "frame_time": frame_time,

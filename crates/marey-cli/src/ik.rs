@@ -22,7 +22,7 @@ use marey::f64::{Mat4, Quat, Vec3};
 
 use crate::sample::{pose_at, pose_json, pose_table, PoseView};
 use crate::{
-    check_extension, check_time, io_error, load, pick_clip, pick_joint, user_error, Format,
+    check_extension, check_time, io_error, load, pick_clip, pick_joint, seconds, user_error, Format,
 };
 
 /// The solvers of `marey ik --solver`: the two closed-form ones, then the engine's iterative
@@ -282,7 +282,7 @@ pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
                 target.y,
                 target.z,
                 clip_name.map_or("(none: rest pose)".to_string(), |c| format!("{c:?}")),
-                args.time
+                seconds(args.time)
             )?;
             writeln!(
                 out,

@@ -168,6 +168,14 @@ enum Command {
     },
 }
 
+/// A time in seconds as marey prints it everywhere (CSV, tables, notes, errors): the shortest
+/// decimal that reads back as the same `f64` (`0.6`, `3.4166666666666665`, `0`). Frame times are
+/// made as `i / fps`, never `i * (1 / fps)`, so that they print short.
+#[must_use]
+pub fn seconds(t: f64) -> String {
+    format!("{t}")
+}
+
 /// A user error naming the file: `<file>: <problem>`.
 pub fn user_error(path: &Path, problem: impl std::fmt::Display) -> anyhow::Error {
     anyhow!("{}: {problem}", path.display())
@@ -180,7 +188,10 @@ pub fn check_time(path: &Path, time: f64) -> anyhow::Result<()> {
     } else {
         Err(user_error(
             path,
-            format!("--time {time}: expected a finite number of seconds"),
+            format!(
+                "--time {}: expected a finite number of seconds",
+                seconds(time)
+            ),
         ))
     }
 }

@@ -14,7 +14,7 @@ use anyhow::Result;
 use marey::f64::anim::{local_to_model, Transform};
 use marey::f64::Mat4;
 
-use crate::{check_time, display_name, load, pick_clip, pick_joint, user_error, Format};
+use crate::{check_time, display_name, load, pick_clip, pick_joint, seconds, user_error, Format};
 
 /// Local poses and world matrices (runtime order) of `scene` at `time` in clip `clip` (the rest
 /// pose for `None`).
@@ -186,9 +186,10 @@ pub fn run(
         Format::Table => {
             writeln!(
                 out,
-                "{}: clip {}, t = {time} s",
+                "{}: clip {}, t = {} s",
                 path.display(),
-                clip_name.map_or("(none: rest pose)".to_string(), |c| format!("{c:?}"))
+                clip_name.map_or("(none: rest pose)".to_string(), |c| format!("{c:?}")),
+                seconds(time)
             )?;
             pose_table(view, &raws, out)?;
         }

@@ -164,6 +164,44 @@ fn fk_npy(
     read_npy(&std::fs::read(&out).expect("npy written"))
 }
 
+/// `fk --fps 10` on Fox's Walk (0.7083 s): frames at `i / 10` s, printed short (`0.6`, not
+/// `0.6000000000000001` as `6 * 0.1` prints), then the clip's end as the last frame, the same
+/// in the CSV and the JSON.
+#[test]
+fn fk_frames_are_i_over_fps_printed_short_and_end_on_the_clip_end() {
+    let Some(fox) = data(FOX) else { return };
+    let dir = tmpdir("fk-times");
+    let (csv, json) = (dir.join("walk.csv"), dir.join("walk.json"));
+    for out in [&csv, &json] {
+        let args = ["fk", fox.to_str().unwrap(), "--clip", "Walk", "--fps", "10"];
+        ok(&[&args[..], &["--out", out.to_str().unwrap()]].concat());
+    }
+    let text = std::fs::read_to_string(&csv).unwrap();
+    let times: Vec<&str> = text
+        .lines()
+        .skip(1)
+        .map(|l| l.split(',').nth(1).unwrap())
+        .collect();
+    assert_eq!(times.len(), 9, "{times:?}");
+    for (i, t) in times[..8].iter().enumerate() {
+        assert_eq!(*t, format!("{}", i as f64 / 10.0));
+    }
+    assert_eq!(times[6], "0.6");
+    let end: f64 = times[8].parse().unwrap();
+    assert!(end > 0.708 && end < 0.709, "{end}");
+    let j: Value = serde_json::from_slice(&std::fs::read(&json).unwrap()).unwrap();
+    let jt: Vec<f64> = j["times"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .map(|t| t.as_f64().unwrap())
+        .collect();
+    let want: Vec<f64> = times.iter().map(|t| t.parse().unwrap()).collect();
+    assert_eq!(jt, want);
+    assert_eq!(j["frame_time"], 0.1);
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
 #[test]
 fn fk_npy_matches_sample_at_frame_times() {
     let Some(bvh) = data(WALK01) else { return };
@@ -219,10 +257,11 @@ fn fk_npy_matches_sample_at_frame_times() {
     // Frames cover the clip: the last is within one frame of the end.
     let inspect = ok(&["inspect", bvh.to_str().unwrap()]);
     assert!(inspect.contains("walk01"), "{inspect}");
-    // --fps resamples: Fox's Walk (0.708333 s) at 30 fps has 22 frames of 26 nodes.
+    // --fps resamples: Fox's Walk (0.708333 s) at 30 fps has 23 frames (0 to 0.7 s, then the
+    // clip's end) of 26 nodes.
     if let Some(fox) = data(FOX) {
         let npy = fk_npy(&fox, &dir, "fox.npy", &["--clip", "Walk", "--fps", "30"]);
-        assert_eq!(npy.shape, [22, 26, 3]);
+        assert_eq!(npy.shape, [23, 26, 3]);
         let (_, s) = sample_json(
             &fox,
             &["--clip", "Walk", "--time", &(10.0f64 / 30.0).to_string()],
@@ -247,7 +286,7 @@ fn fk_npy_matches_sample_at_frame_times() {
         ]);
         let text = std::fs::read_to_string(&csv).unwrap();
         let lines: Vec<&str> = text.lines().collect();
-        assert_eq!(lines.len(), 1 + 22);
+        assert_eq!(lines.len(), 1 + 23);
         assert_eq!(lines[0].split(',').count(), 2 + 3 * 26);
         assert!(lines[0].starts_with("frame,time,root.x,root.y,root.z,fox.x"));
         let row: Vec<f64> = lines[11].split(',').map(|x| x.parse().unwrap()).collect();
