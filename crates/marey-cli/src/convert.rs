@@ -31,5 +31,6 @@ pub fn run(input: &Path, output: &Path, fps: Option<f64>, clip: Option<&str>) ->
             scene.clips.len()
         );
     }
+    crate::report_scene_written(output, &scene, Some(clip), fps);
     Ok(())
 }

@@ -3,7 +3,8 @@
 //! Frames are at `i / fps` seconds from 0 while before the clip's end, then the end itself (a
 //! frame within a thousandth of a frame of the end gives way to it), `fps` as given or the
 //! clip's natural rate (BVH's frame time; a baked clip's key spacing). Times print as the
-//! shortest decimal that reads back as the same number ([`crate::seconds`]). Joints are every node of the file in node-index order.
+//! shortest decimal that reads back as the same number ([`crate::seconds`]). Joints are every
+//! node of the file in node-index order.
 //!
 //! - `.npy`: NPY 1.0, `'<f8'`, shape `(frames, joints, 3)`, C order.
 //! - `.csv`: a header `frame,time,<name>.x,<name>.y,<name>.z,...` (`#N` for unnamed nodes), then
@@ -24,7 +25,8 @@ use marey::f64::Mat4;
 use serde_json::json;
 
 use crate::{
-    check_extension, display_name, frame_time, io_error, load, pick_clip, seconds, user_error,
+    check_extension, display_name, frame_time, io_error, load, pick_clip, report_written, seconds,
+    user_error,
 };
 
 /// Frames per progress step.
@@ -246,5 +248,8 @@ pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Re
             b
         }
     };
-    marey_io::write_atomic(dest, &bytes).map_err(io_error)
+    marey_io::write_atomic(dest, &bytes).map_err(io_error)?;
+    let duration = p.times.last().map_or(0.0, |t| t - p.times[0]);
+    report_written(dest, nj, nf, duration);
+    Ok(())
 }

@@ -22,7 +22,8 @@ use marey::f64::{Mat4, Quat, Vec3};
 
 use crate::sample::{pose_at, pose_json, pose_table, PoseView};
 use crate::{
-    check_extension, check_time, io_error, load, pick_clip, pick_joint, seconds, user_error, Format,
+    check_extension, check_time, clip_time, count, io_error, load, pick_clip, pick_joint,
+    report_written, seconds, user_error, Format, NotReached,
 };
 
 /// The solvers of `marey ik --solver`: the two closed-form ones, then the engine's iterative
@@ -93,7 +94,7 @@ pub struct IkArgs<'a> {
     /// The solver.
     pub solver: IkSolver,
     /// Output format.
-    pub format: Format,
+    pub format: Option<Format>,
     /// Where to write the baked clip.
     pub bake: Option<&'a Path>,
 }
@@ -218,7 +219,8 @@ pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
     let root = pick_joint(&scene, path, &args.chain[0])?;
     let tip = pick_joint(&scene, path, &args.chain[1])?;
     let sk = &scene.skeleton;
-    let (mut local, world) = pose_at(&scene, path, clip, args.time)?;
+    let time = clip_time(&scene, path, clip, Some(args.time))?;
+    let (mut local, world) = pose_at(&scene, path, clip, time)?;
     let problem = Problem::new(sk, root, tip, args.solver, &world).map_err(|e| {
         let why = match e {
             marey::Error::Degenerate { detail, .. } => detail,
@@ -248,9 +250,27 @@ pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
     let mut world = vec![Mat4::IDENTITY; sk.num_joints()];
     local_to_model(sk, &local, Mat4::IDENTITY, &mut world)
         .map_err(|e| user_error(path, format!("forward kinematics: {e}")))?;
-    if let Some(dest) = args.bake {
-        bake(&mut scene, path, clip, &problem, target, dest)?;
-    }
+    let missed = match args.bake {
+        Some(dest) => {
+            let (frames, missed) = bake(&mut scene, path, clip, &problem, target, dest)?;
+            (missed > 0).then(|| {
+                format!(
+                    "{}: --bake: target not reached on {missed} of {} (exit status 2)",
+                    path.display(),
+                    count(frames, "frame")
+                )
+            })
+        }
+        None => (!solved.reached).then(|| {
+            format!(
+                "{}: target not reached: the tip stays {:.3e} from it after {} (exit status \
+                 2)",
+                path.display(),
+                solved.error,
+                count(solved.iterations, "iteration")
+            )
+        }),
+    };
     let scene = &scene;
     let raws: Vec<usize> = (0..scene.skeleton.num_joints()).collect();
     let clip_name = clip.map(|c| scene.clips[c].name().to_string());
@@ -260,17 +280,23 @@ pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
         local: &local,
         world: &world,
     };
-    match args.format {
-        Format::Json => {
+    let format = match (args.format, args.bake) {
+        (Some(f), _) => Some(f),
+        (None, None) => Some(Format::Table),
+        (None, Some(_)) => None,
+    };
+    match format {
+        None => {}
+        Some(Format::Json) => {
             let extra = [
                 ("reached", solved.reached.to_string()),
                 ("error", serde_json::to_string(&solved.error)?),
                 ("iterations", solved.iterations.to_string()),
             ];
-            let s = pose_json(view, clip_name.as_deref(), args.time, &raws, &extra)?;
+            let s = pose_json(view, clip_name.as_deref(), time, &raws, &extra)?;
             out.write_all(s.as_bytes())?;
         }
-        Format::Table => {
+        Some(Format::Table) => {
             writeln!(
                 out,
                 "{}: chain {} .. {} ({} joints solved), target {} {} {}, clip {}, t = {} s",
@@ -282,7 +308,7 @@ pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
                 target.y,
                 target.z,
                 clip_name.map_or("(none: rest pose)".to_string(), |c| format!("{c:?}")),
-                seconds(args.time)
+                seconds(time)
             )?;
             writeln!(
                 out,
@@ -292,7 +318,10 @@ pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
             pose_table(view, &raws, out)?;
         }
     }
-    Ok(())
+    match missed {
+        Some(m) => Err(NotReached(m).into()),
+        None => Ok(()),
+    }
 }
 
 /// `--bake OUT`: the solver on every frame of the clip (at the clip's natural frame rate), the
@@ -305,7 +334,7 @@ fn bake(
     problem: &Problem,
     target: Vec3,
     dest: &Path,
-) -> Result<()> {
+) -> Result<(usize, usize)> {
     check_extension(dest, &["bvh", "gltf", "glb"])?;
     let Some(c) = clip else {
         return Err(user_error(path, "--bake: the file has no clip to bake"));
@@ -337,6 +366,13 @@ fn bake(
     };
     let baked = ik::bake(&scene.skeleton, source, &problem.chain, &goal, &options)
         .map_err(|e| user_error(path, format!("--bake: {e}")))?;
+    let frames = baked.times.len();
+    let missed = baked
+        .results
+        .iter()
+        .filter(|r| r.is_some_and(|r| !r.reached))
+        .count();
+    let duration = baked.times.last().map_or(0.0, |t| t - baked.times[0]);
     let mut raw = baked.clip;
     raw.name = source.name().to_string();
     let (clip, _) = Clip::from_raw_owned(raw, &scene.skeleton)
@@ -349,7 +385,8 @@ fn bake(
     for w in marey_io::save(dest, scene, &options).map_err(io_error)? {
         eprintln!("marey: warning: {}", w.replace('\n', " "));
     }
-    Ok(())
+    report_written(dest, scene.skeleton.num_joints(), frames, duration);
+    Ok((frames, missed))
 }
 
 #[cfg(test)]

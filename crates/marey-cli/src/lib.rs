@@ -5,12 +5,12 @@
 //!   rotations, lerp against slerp, and a Hermite curve with its velocity.
 //! - `marey inspect FILE`: the skeleton tree, clips, skins, meshes and warnings of a BVH, `.gltf`
 //!   or `.glb` file.
-//! - `marey sample FILE [--clip C] --time T [--format json|table]`: local and world transforms of
-//!   every node at one time.
+//! - `marey sample FILE [--clip C] [--time T] [--format json|table]`: local and world
+//!   transforms of every node at one time.
 //! - `marey convert IN OUT [--fps F]`: between BVH, `.gltf` and `.glb`.
 //! - `marey fk FILE [--clip C] [--fps F] --out FILE.npy|.csv|.json`: world positions of every
 //!   joint on every frame.
-//! - `marey skin FILE [--clip C] --time T [--method lbs|dqs|cor] [--format json|table] [--out
+//! - `marey skin FILE [--clip C] [--time T] [--method lbs|dqs|cor] [--format json|table] [--out
 //!   FILE.obj|.ply|.glb]`: every mesh primitive deformed, in world space.
 //! - `marey ik FILE --chain ROOT TIP --target X Y Z [--clip C --time T] [--solver S]
 //!   [--format json|table] [--bake OUT]`: a chain solved by inverse kinematics, printed as
@@ -18,8 +18,11 @@
 //!
 //! Nodes are listed by their index in the file (glTF node index; BVH joint order with End Sites
 //! as joints named `<parent>_end`). Wherever a command takes a joint it accepts a name or `#N`
-//! (a node index). Exit status 0 on success, 1 on a user error with a one-line message
-//! `marey: <file>: <problem>`.
+//! (a node index). `--time` is required when the file has clips and clamped into the clip (with a
+//! note on stderr). A command that writes a file says so in one line on stderr, `marey: wrote
+//! PATH: J joints, F frames, D s`. Exit status 0 on success, 1 on a user error with a one-line
+//! message `marey: <file>: <problem>`, 2 when `marey ik` did not reach its target (the result is
+//! printed all the same).
 
 use std::path::{Path, PathBuf};
 
@@ -69,9 +72,10 @@ enum Command {
         /// The clip, by name or index (default: the first clip).
         #[arg(long, value_name = "NAME|INDEX")]
         clip: Option<String>,
-        /// Clip time in seconds.
+        /// Clip time in seconds (required when the file has clips; a time outside the clip is
+        /// clamped into it, with a note).
         #[arg(long, value_name = "T", allow_negative_numbers = true)]
-        time: f64,
+        time: Option<f64>,
         /// Output format.
         #[arg(long, value_enum, default_value = "table")]
         format: Format,
@@ -118,9 +122,10 @@ enum Command {
         /// The clip, by name or index (default: the first clip; the rest pose without clips).
         #[arg(long, value_name = "NAME|INDEX")]
         clip: Option<String>,
-        /// Clip time in seconds.
+        /// Clip time in seconds (required when the file has clips; a time outside the clip is
+        /// clamped into it, with a note).
         #[arg(long, value_name = "T", allow_negative_numbers = true)]
-        time: f64,
+        time: Option<f64>,
         /// Skinning method: linear blend, dual quaternion, centres of rotation.
         #[arg(long, value_name = "lbs|dqs|cor", default_value = "lbs")]
         method: String,
@@ -147,7 +152,7 @@ enum Command {
         /// The clip, by name or index (default: the first clip; the rest pose without clips).
         #[arg(long, value_name = "NAME|INDEX")]
         clip: Option<String>,
-        /// Clip time in seconds of the starting pose.
+        /// Clip time in seconds of the starting pose (clamped into the clip, with a note).
         #[arg(
             long,
             value_name = "T",
@@ -158,9 +163,9 @@ enum Command {
         /// The solver.
         #[arg(long, value_enum, default_value = "jacobian-dls")]
         solver: ik::IkSolver,
-        /// Output format.
-        #[arg(long, value_enum, default_value = "table")]
-        format: Format,
+        /// Output format (default: a table; with --bake, no pose unless asked for).
+        #[arg(long, value_enum)]
+        format: Option<Format>,
         /// Apply the solver on every frame of the clip and write the file (.bvh, .gltf, .glb)
         /// with the clip replaced by the solved one.
         #[arg(long, value_name = "OUT")]
@@ -174,6 +179,118 @@ enum Command {
 #[must_use]
 pub fn seconds(t: f64) -> String {
     format!("{t}")
+}
+
+/// `n` and the noun, plural unless `n` is 1: `1 joint`, `26 joints`, `2 meshes`, `3 vertices`.
+#[must_use]
+pub fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else if let Some(stem) = noun.strip_suffix("ex") {
+        format!("{n} {stem}ices")
+    } else if noun.ends_with("sh") || noun.ends_with('s') {
+        format!("{n} {noun}es")
+    } else {
+        format!("{n} {noun}s")
+    }
+}
+
+/// The line a command prints to stderr when it wrote a file: `marey: wrote PATH: J joints, F
+/// frames, D s` (`D` the duration covered, 0 for one pose).
+#[must_use]
+pub fn written_line(path: &Path, joints: usize, frames: usize, duration: f64) -> String {
+    format!(
+        "marey: wrote {}: {}, {}, {} s",
+        path.display(),
+        count(joints, "joint"),
+        count(frames, "frame"),
+        seconds(duration)
+    )
+}
+
+/// Prints [`written_line`] to stderr (`convert`, `fk`, `skin --out`, `ik --bake`).
+pub fn report_written(path: &Path, joints: usize, frames: usize, duration: f64) {
+    eprintln!("{}", written_line(path, joints, frames, duration));
+}
+
+/// [`report_written`] for a scene written with clip `clip` (its frames at `fps`, or its natural
+/// rate), naming the clip when the scene has several.
+pub fn report_scene_written(
+    path: &Path,
+    scene: &marey_io::Scene,
+    clip: Option<usize>,
+    fps: Option<f64>,
+) {
+    let joints = scene.skeleton.num_joints();
+    let Some(c) = clip.filter(|&c| c < scene.clips.len()) else {
+        report_written(path, joints, 1, 0.0);
+        return;
+    };
+    let clip = &scene.clips[c];
+    let rate = fps.unwrap_or_else(|| 1.0 / marey_io::convert::natural_frame_time(scene, clip));
+    let frames = fk::frame_times(clip.duration(), rate).len();
+    let line = written_line(path, joints, frames, clip.duration());
+    if scene.clips.len() > 1 {
+        eprintln!(
+            "{line} (clip {:?}, {} of {})",
+            clip.name(),
+            c + 1,
+            scene.clips.len()
+        );
+    } else {
+        eprintln!("{line}");
+    }
+}
+
+/// `marey ik` solved but did not reach its target: the command exits with status 2 (after
+/// printing its result) and this one-line message, so that scripts can tell.
+#[derive(Debug)]
+pub struct NotReached(pub String);
+
+impl std::fmt::Display for NotReached {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(&self.0)
+    }
+}
+
+impl std::error::Error for NotReached {}
+
+/// The clip time of `sample`, `skin` and `ik`: `--time` is required when a clip is sampled and
+/// optional (0) for a file without clips; a time outside the clip's `[0, duration]` is clamped
+/// into it with a note on stderr.
+pub fn clip_time(
+    scene: &marey_io::Scene,
+    path: &Path,
+    clip: Option<usize>,
+    time: Option<f64>,
+) -> anyhow::Result<f64> {
+    let Some(c) = clip else {
+        return Ok(time.unwrap_or(0.0));
+    };
+    let clip = &scene.clips[c];
+    let Some(time) = time else {
+        return Err(user_error(
+            path,
+            format!(
+                "--time T is required: the file has {} (the first, {:?}, by default)",
+                count(scene.clips.len(), "clip"),
+                scene.clips[0].name()
+            ),
+        ));
+    };
+    let end = clip.duration();
+    let clamped = time.clamp(0.0, end.max(0.0));
+    if clamped != time {
+        eprintln!(
+            "marey: note: {}: --time {} is outside clip {:?} (0 to {} s): clamped to {} s",
+            path.display(),
+            seconds(time),
+            clip.name(),
+            seconds(end),
+            seconds(clamped)
+        );
+    }
+    Ok(clamped)
 }
 
 /// A user error naming the file: `<file>: <problem>`.
@@ -408,6 +525,10 @@ where
     let result = std::panic::catch_unwind(std::panic::AssertUnwindSafe(|| run(cli.command)));
     match result {
         Ok(Ok(())) => 0,
+        Ok(Err(error)) if error.downcast_ref::<NotReached>().is_some() => {
+            eprintln!("marey: {error}");
+            2
+        }
         Ok(Err(error))
             if error
                 .downcast_ref::<std::io::Error>()

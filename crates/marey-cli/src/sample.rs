@@ -14,7 +14,9 @@ use anyhow::Result;
 use marey::f64::anim::{local_to_model, Transform};
 use marey::f64::Mat4;
 
-use crate::{check_time, display_name, load, pick_clip, pick_joint, seconds, user_error, Format};
+use crate::{
+    check_time, clip_time, display_name, load, pick_clip, pick_joint, seconds, user_error, Format,
+};
 
 /// Local poses and world matrices (runtime order) of `scene` at `time` in clip `clip` (the rest
 /// pose for `None`).
@@ -151,14 +153,17 @@ pub fn pose_table(view: PoseView<'_>, raws: &[usize], out: &mut impl Write) -> R
 pub fn run(
     path: &Path,
     clip: Option<&str>,
-    time: f64,
+    time: Option<f64>,
     format: Format,
     joints: &[String],
     out: &mut impl Write,
 ) -> Result<()> {
-    check_time(path, time)?;
+    if let Some(t) = time {
+        check_time(path, t)?;
+    }
     let scene = load(path)?;
     let clip = pick_clip(&scene, path, clip)?;
+    let time = clip_time(&scene, path, clip, time)?;
     let sk = &scene.skeleton;
     let n = sk.num_joints();
     // Nodes to list, as raw (file) indices, in file order unless chosen.

@@ -15,7 +15,10 @@ use std::path::Path;
 use anyhow::Result;
 use marey::f64::Vec3;
 
-use crate::{check_extension, check_time, load, pick_clip, user_error, Format};
+use crate::{
+    check_extension, check_time, clip_time, count, load, pick_clip, user_error, written_line,
+    Format,
+};
 
 /// One deformed primitive.
 pub struct Posed {
@@ -191,13 +194,15 @@ fn table(posed: &[Posed], out: &mut impl Write) -> Result<()> {
 pub fn run(
     path: &Path,
     clip: Option<&str>,
-    time: f64,
+    time: Option<f64>,
     method: &str,
     format: Option<Format>,
     dest: Option<&Path>,
     out: &mut impl Write,
 ) -> Result<()> {
-    check_time(path, time)?;
+    if let Some(t) = time {
+        check_time(path, t)?;
+    }
     let method = marey_io::method_from_name(method).map_err(|m| user_error(path, m))?;
     let ext = match dest {
         Some(d) => Some(check_extension(d, &["obj", "ply", "glb"])?),
@@ -208,6 +213,7 @@ pub fn run(
         return Err(user_error(path, "the file has no meshes to deform"));
     }
     let clip = pick_clip(&scene, path, clip)?;
+    let time = clip_time(&scene, path, clip, time)?;
     let posed = pose_surfaces(&scene, path, clip, time, method)?;
     if let (Some(d), Some(ext)) = (dest, ext) {
         let name = clip.map_or("(rest pose)".to_string(), |c| {
@@ -239,16 +245,18 @@ pub fn run(
     match (format, dest) {
         (Some(Format::Json), _) => out.write_all(json(&posed)?.as_bytes())?,
         (Some(Format::Table), _) | (None, None) => table(&posed, out)?,
-        (None, Some(d)) => {
-            let v: usize = posed.iter().map(|p| p.positions.len()).sum();
-            let f: usize = posed.iter().map(|p| p.triangles.len()).sum();
-            writeln!(
-                out,
-                "{}: {} primitives, {v} vertices, {f} triangles",
-                d.display(),
-                posed.len()
-            )?;
-        }
+        (None, Some(_)) => {}
+    }
+    if let Some(d) = dest {
+        let v: usize = posed.iter().map(|p| p.positions.len()).sum();
+        let f: usize = posed.iter().map(|p| p.triangles.len()).sum();
+        eprintln!(
+            "{}; {}, {}, {}",
+            written_line(d, scene.skeleton.num_joints(), 1, 0.0),
+            count(posed.len(), "primitive"),
+            count(v, "vertex"),
+            count(f, "triangle")
+        );
     }
     Ok(())
 }

@@ -203,7 +203,11 @@ fn cmu_arm_unreachable_target_gives_the_closest_pose() {
     let Some(cmu) = data(CMU) else { return };
     let cmu = cmu.to_str().unwrap();
     let t = ["0".to_string(), "1000".to_string(), "0".to_string()];
-    let (text, v) = json(&ik_args(cmu, "LeftArm", "LeftHand", &t));
+    // Not reached: exit status 2, the closest pose still printed.
+    let out = common::marey(&ik_args(cmu, "LeftArm", "LeftHand", &t));
+    assert_eq!(out.status.code(), Some(2));
+    let text = String::from_utf8(out.stdout).unwrap();
+    let v: Value = serde_json::from_str(&text).unwrap();
     let nodes = check_shape_and_fk(&text, &v);
     assert_eq!(v["reached"], false);
     let hand = position(named(&nodes, "LeftHand"));
@@ -344,7 +348,8 @@ fn bake_on_the_default_clip_ending_on_an_f32_time() {
 #[test]
 fn table_format() {
     let Some(fox) = data(FOX) else { return };
-    let out = ok(&[
+    // Out of the leg's reach: exit status 2, the table printed all the same.
+    let out = common::marey(&[
         "ik",
         fox.to_str().unwrap(),
         "--chain",
@@ -357,12 +362,14 @@ fn table_format() {
         "--format",
         "table",
     ]);
+    assert_eq!(out.status.code(), Some(2));
+    let out = String::from_utf8(out.stdout).unwrap();
     let mut lines = out.lines();
     assert!(lines
         .next()
         .unwrap()
         .contains("chain b_LeftLeg01_015 .. b_LeftFoot01_017 (3 joints solved)"));
-    assert!(lines.next().unwrap().starts_with("reached "));
+    assert!(lines.next().unwrap().starts_with("reached false"));
     assert!(lines.next().unwrap().starts_with("index name"));
     assert_eq!(lines.count(), 26);
 }

@@ -121,7 +121,7 @@ fn obj_and_ply_are_written_and_read_back() {
     let want = points(&serde_json::from_str::<Value>(&json).unwrap()["meshes"][0]["positions"]);
 
     let objp = dir.join("fox.obj");
-    let summary = ok(&[
+    let out = common::marey(&[
         "skin",
         f,
         "--clip",
@@ -131,6 +131,8 @@ fn obj_and_ply_are_written_and_read_back() {
         "--out",
         objp.to_str().unwrap(),
     ]);
+    assert!(out.status.success() && out.stdout.is_empty());
+    let summary = String::from_utf8(out.stderr).unwrap();
     assert!(
         summary.contains("1728 vertices") && summary.contains("576 triangles"),
         "{summary}"
