@@ -6,7 +6,12 @@
 //! shortest decimal that reads back as the same number ([`crate::seconds`]). Joints are every
 //! node of the file in node-index order.
 //!
-//! - `.npy`: NPY 1.0, `'<f8'`, shape `(frames, joints, 3)`, C order.
+//! - `.npy`: NPY 1.0, `'<f8'`, shape `(frames, joints, 3)`, C order; beside it `FILE.npy.json`
+//!   (`walk.npy` → `walk.npy.json`): `{"positions": "walk.npy", "shape": [F, J, 3], "clip",
+//!   "names": [J], "parents": [J], "times": [F]}`, so that the array carries its joints.
+//! - `.npz` (as `numpy.savez` writes it, stored): `positions` `(frames, joints, 3)` `'<f8'`,
+//!   `names` `(joints,)` `'<U'`, `parents` `(joints,)` `'<i8'` (-1 for a root), `times`
+//!   `(frames,)` `'<f8'`; `numpy.load` reads it without `allow_pickle`.
 //! - `.csv`: a header `frame,time,<name>.x,<name>.y,<name>.z,...` (`#N` for unnamed nodes), then
 //!   one row per frame.
 //! - `.json`: `{"clip", "frame_time", "times": [F], "joints": [{"index", "name", "parent"}],
@@ -24,9 +29,10 @@ use marey::f64::anim::{local_to_model_batch, Transform};
 use marey::f64::Mat4;
 use serde_json::json;
 
+use crate::npz;
 use crate::{
     check_extension, display_name, frame_time, io_error, load, pick_clip, report_written, seconds,
-    user_error,
+    user_error, written_line,
 };
 
 /// Frames per progress step.
@@ -141,32 +147,6 @@ pub fn positions(
     })
 }
 
-/// The bytes of an NPY 1.0 file of `values` (float64, little-endian, C order) with `shape`.
-pub fn npy_bytes(values: &[f64], shape: &[usize]) -> Vec<u8> {
-    let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
-    let shape_text = if dims.len() == 1 {
-        format!("({},)", dims[0])
-    } else {
-        format!("({})", dims.join(", "))
-    };
-    let mut header = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': {shape_text}, }}");
-    // magic (6) + version (2) + header length (2) + header, padded with spaces and ended with
-    // '\n' to a multiple of 64 bytes.
-    let total = (10 + header.len() + 1).div_ceil(64) * 64;
-    while 10 + header.len() + 1 < total {
-        header.push(' ');
-    }
-    header.push('\n');
-    let mut bytes = Vec::with_capacity(total + values.len() * 8);
-    bytes.extend_from_slice(b"\x93NUMPY\x01\x00");
-    bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
-    bytes.extend_from_slice(header.as_bytes());
-    for v in values {
-        bytes.extend_from_slice(&v.to_le_bytes());
-    }
-    bytes
-}
-
 /// A CSV field, quoted when it holds a comma, quote or line break.
 fn csv_field(s: &str) -> String {
     if s.contains([',', '"', '\n', '\r']) {
@@ -178,7 +158,7 @@ fn csv_field(s: &str) -> String {
 
 /// Runs `marey fk`.
 pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Result<()> {
-    let ext = check_extension(dest, &["npy", "csv", "json"])?;
+    let ext = check_extension(dest, &["npy", "npz", "csv", "json"])?;
     frame_time(path, fps)?;
     let scene = load(path)?;
     let clip = pick_clip(&scene, path, clip)?;
@@ -193,8 +173,43 @@ pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Re
                 .ok_or_else(|| user_error(path, format!("node {r} is not in the skeleton")))
         })
         .collect::<Result<_>>()?;
+    let names: Vec<&str> = by_raw.iter().map(|&j| sk.name(j).unwrap_or("")).collect();
+    let parents: Vec<i64> = by_raw
+        .iter()
+        .map(|&j| sk.parent(j).map_or(-1, |q| sk.raw_index(q) as i64))
+        .collect();
+    let positions = || npz::npy("<f8", &[nf, nj, 3], &npz::f64s(&p.values));
+    let mut sidecar = None;
     let bytes = match ext.as_str() {
-        "npy" => npy_bytes(&p.values, &[nf, nj, 3]),
+        "npy" => {
+            let doc = json!({
+                "positions": dest.file_name().map(|n| n.to_string_lossy()),
+                "shape": [nf, nj, 3],
+                "clip": clip.map(|c| scene.clips[c].name()),
+                "names": names,
+                "parents": parents,
+                "times": p.times,
+            });
+            let mut b = serde_json::to_vec(&doc)?;
+            b.push(b'\n');
+            sidecar = Some((sidecar_path(dest), b));
+            positions()
+        }
+        "npz" => {
+            let (names_type, names_data) = npz::strings(&names);
+            let entries = [
+                ("positions", positions()),
+                ("names", npz::npy(&names_type, &[nj], &names_data)),
+                ("parents", npz::npy("<i8", &[nj], &npz::i64s(&parents))),
+                ("times", npz::npy("<f8", &[nf], &npz::f64s(&p.times))),
+            ];
+            npz::npz(&entries).ok_or_else(|| {
+                user_error(
+                    dest,
+                    "over 4 GiB, more than an .npz without ZIP64 holds: write .npy",
+                )
+            })?
+        }
         "csv" => {
             let mut s = String::from("frame,time");
             for &j in &by_raw {
@@ -214,16 +229,8 @@ pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Re
             s.into_bytes()
         }
         _ => {
-            let joints: Vec<_> = by_raw
-                .iter()
-                .enumerate()
-                .map(|(raw, &j)| {
-                    json!({
-                        "index": raw,
-                        "name": sk.name(j).unwrap_or(""),
-                        "parent": sk.parent(j).map_or(-1, |q| sk.raw_index(q) as i64),
-                    })
-                })
+            let joints: Vec<_> = (0..nj)
+                .map(|raw| json!({"index": raw, "name": names[raw], "parent": parents[raw]}))
                 .collect();
             let positions: Vec<Vec<[f64; 3]>> = (0..nf)
                 .map(|f| {
@@ -250,6 +257,25 @@ pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Re
     };
     marey_io::write_atomic(dest, &bytes).map_err(io_error)?;
     let duration = p.times.last().map_or(0.0, |t| t - p.times[0]);
-    report_written(dest, nj, nf, duration);
+    match sidecar {
+        Some((side, b)) => {
+            marey_io::write_atomic(&side, &b).map_err(io_error)?;
+            eprintln!(
+                "{} (joint names, parents and times in {})",
+                written_line(dest, nj, nf, duration),
+                side.display()
+            );
+        }
+        None => report_written(dest, nj, nf, duration),
+    }
     Ok(())
+}
+
+/// The JSON file written beside an `.npy` output: the same path with `.json` appended
+/// (`walk.npy` → `walk.npy.json`).
+#[must_use]
+pub fn sidecar_path(npy: &Path) -> std::path::PathBuf {
+    let mut name = npy.as_os_str().to_owned();
+    name.push(".json");
+    name.into()
 }

@@ -8,7 +8,7 @@
 //! - `marey sample FILE [--clip C] [--time T] [--format json|table]`: local and world
 //!   transforms of every node at one time.
 //! - `marey convert IN OUT [--fps F]`: between BVH, `.gltf` and `.glb`.
-//! - `marey fk FILE [--clip C] [--fps F] --out FILE.npy|.csv|.json`: world positions of every
+//! - `marey fk FILE [--clip C] [--fps F] --out FILE.npy|.npz|.csv|.json`: world positions of every
 //!   joint on every frame.
 //! - `marey skin FILE [--clip C] [--time T] [--method lbs|dqs|cor] [--format json|table] [--out
 //!   FILE.obj|.ply|.glb]`: every mesh primitive deformed, in world space.
@@ -34,6 +34,7 @@ mod demo;
 mod fk;
 mod ik;
 mod inspect;
+pub mod npz;
 mod sample;
 mod skin;
 
@@ -98,7 +99,8 @@ enum Command {
         clip: Option<String>,
     },
     /// World positions of every joint on every frame of a clip, to .npy (float64, shape
-    /// (frames, joints, 3), joints in node-index order), .csv or .json.
+    /// (frames, joints, 3), joints in node-index order, with a FILE.npy.json of their names),
+    /// .npz, .csv or .json.
     Fk {
         /// A .bvh, .gltf or .glb file.
         file: PathBuf,
@@ -109,7 +111,8 @@ enum Command {
         /// spacing of a baked clip).
         #[arg(long, value_name = "F", allow_negative_numbers = true)]
         fps: Option<f64>,
-        /// Output file: .npy, .csv or .json (written atomically).
+        /// Output file: .npy (with its joint names, parents and times in FILE.npy.json), .npz
+        /// (arrays positions, names, parents, times), .csv or .json (written atomically).
         #[arg(long, value_name = "FILE")]
         out: PathBuf,
     },
