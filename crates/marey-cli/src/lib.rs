@@ -18,7 +18,7 @@
 //!
 //! Nodes are listed by their index in the file (glTF node index; BVH joint order with End Sites
 //! as joints named `<parent>_end`). Wherever a command takes a joint it accepts a name or `#N`
-//! (a node index). `--time` is required when the file has clips and clamped into the clip (with a
+//! (a node index). `marey` alone prints its usage, as `marey --help` does. `--time` is required when the file has clips and clamped into the clip (with a
 //! note on stderr). A command that writes a file says so in one line on stderr, `marey: wrote
 //! PATH: J joints, F frames, D s`. Exit status 0 on success, 1 on a user error with a one-line
 //! message `marey: <file>: <problem>`, 2 when `marey ik` did not reach its target (the result is
@@ -27,7 +27,7 @@
 use std::path::{Path, PathBuf};
 
 use anyhow::anyhow;
-use clap::{Parser, Subcommand, ValueEnum};
+use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
 
 mod convert;
 mod demo;
@@ -499,6 +499,12 @@ where
     I: IntoIterator<Item = T>,
     T: Into<std::ffi::OsString> + Clone,
 {
+    let args: Vec<std::ffi::OsString> = args.into_iter().map(Into::into).collect();
+    if args.len() <= 1 {
+        // `marey` alone: the usage and the commands, as --help prints them.
+        let _ = Cli::command().print_help();
+        return 0;
+    }
     let cli = match Cli::try_parse_from(args) {
         Ok(cli) => cli,
         Err(e) if !e.use_stderr() => {

@@ -10,7 +10,7 @@ fn missing_file() {
     let dir = tmpdir("err-missing");
     let f = dir.join("nope.glb");
     let f = f.to_str().unwrap();
-    fails(&["inspect", f], &[f, "No such file"]);
+    fails(&["inspect", f], &[&format!("{f}: no such file")]);
     fails(&["sample", f, "--time", "0"], &[f]);
     let out = dir.join("x.npy");
     fails(&["fk", f, "--out", out.to_str().unwrap()], &[f]);
@@ -112,6 +112,70 @@ fn malformed_files() {
             &["x.npy"],
         );
     }
+}
+
+/// The wording of the first errors a new user meets: the same texts as marey-io's (and Python's).
+#[test]
+fn first_hour_wording() {
+    let dir = tmpdir("err-wording");
+    let p = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    std::fs::write(p("empty.glb"), "").unwrap();
+    std::fs::write(p("empty.bvh"), "").unwrap();
+    std::fs::write(p("notes.gltf"), "hello world").unwrap();
+    std::fs::create_dir_all(p("folder.glb")).unwrap();
+    fails(
+        &["inspect", &p("empty.glb")],
+        &[&format!("{}: empty file", p("empty.glb"))],
+    );
+    fails(
+        &["inspect", &p("empty.bvh")],
+        &["empty.bvh:1:", "empty file"],
+    );
+    let line = fails(
+        &["inspect", &p("notes.gltf")],
+        &["notes.gltf: not a glTF or GLB file"],
+    );
+    assert!(!line.contains("JSON: expected value"), "{line}");
+    fails(
+        &["inspect", &p("folder.glb")],
+        &[&format!("{}: a directory, not a file", p("folder.glb"))],
+    );
+    let Some(walk) = data("bvh/bvh-toolbox/walk01.bvh") else {
+        return;
+    };
+    let w = walk.to_str().unwrap();
+    let dest = dir.join("no-such-dir").join("x.npy");
+    fails(
+        &["fk", w, "--out", dest.to_str().unwrap()],
+        &[&format!(
+            "the output folder {} does not exist",
+            dir.join("no-such-dir").display()
+        )],
+    );
+    fails(
+        &["fk", w, "--out", &p("folder.glb")],
+        &["unknown extension"],
+    );
+    std::fs::create_dir_all(p("out.npy")).unwrap();
+    fails(
+        &["fk", w, "--out", &p("out.npy")],
+        &[&format!("{}: a directory, not a file", p("out.npy"))],
+    );
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+/// `marey` alone prints its usage and the commands (it used to print "The `marey` command
+/// line. (see marey --help)").
+#[test]
+fn no_arguments_print_the_usage() {
+    let out = marey::<&str>(&[]);
+    assert_eq!(out.status.code(), Some(0));
+    let text = String::from_utf8(out.stdout).unwrap();
+    assert!(text.contains("Usage: marey <COMMAND>"), "{text}");
+    for c in ["inspect", "sample", "convert", "fk", "skin", "ik"] {
+        assert!(text.contains(&format!("  {c} ")), "{c} not in {text}");
+    }
+    assert_eq!(text, String::from_utf8(marey(&["--help"]).stdout).unwrap());
 }
 
 #[test]

@@ -215,7 +215,10 @@ fn user_errors() {
     let dir = tmpdir("skin-err");
     let missing = dir.join("nope.glb");
     let m = missing.to_str().unwrap();
-    fails(&["skin", m, "--time", "0"], &[m, "No such file"]);
+    fails(
+        &["skin", m, "--time", "0"],
+        &[&format!("{m}: no such file")],
+    );
     let Some(fox) = data(FOX) else { return };
     let f = fox.to_str().unwrap();
     fails(

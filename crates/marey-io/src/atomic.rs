@@ -14,8 +14,9 @@ static COUNTER: AtomicU64 = AtomicU64::new(0);
 /// Writes `bytes` to `path` atomically (temporary file in the same directory, then rename).
 ///
 /// # Errors
-/// [`Error::Io`] naming `path` when the directory is not writable, the disk is full, or the
-/// rename fails. The destination is then untouched.
+/// [`Error::Io`] naming `path` when `path` is a directory, its folder does not exist (the
+/// message names the folder) or is not writable, the disk is full, or the rename fails. The
+/// destination is then untouched.
 pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let dir = match path.parent() {
         Some(d) if !d.as_os_str().is_empty() => d.to_path_buf(),
@@ -24,6 +25,28 @@ pub fn write_atomic(path: &Path, bytes: &[u8]) -> Result<()> {
     let file_name = path
         .file_name()
         .ok_or_else(|| Error::unsupported(path, "the destination has no file name"))?;
+    // Said plainly, before the temporary file's error would say it obliquely.
+    if path.is_dir() {
+        return Err(Error::io_message(
+            path,
+            "writing",
+            std::io::ErrorKind::IsADirectory,
+            "a directory, not a file",
+        ));
+    }
+    if !dir.is_dir() {
+        let (kind, problem) = if dir.exists() {
+            (std::io::ErrorKind::NotADirectory, "is not a folder")
+        } else {
+            (std::io::ErrorKind::NotFound, "does not exist")
+        };
+        return Err(Error::io_message(
+            path,
+            "writing",
+            kind,
+            format!("the output folder {} {problem}", dir.display()),
+        ));
+    }
     let tmp = dir.join(format!(
         ".{}.tmp-{}-{}",
         file_name.to_string_lossy(),

@@ -82,6 +82,17 @@ impl Error {
         }
     }
 
+    /// An [`Error::Io`] of kind `kind` worded by marey-io (`message` is printed after the path,
+    /// alone), e.g. a missing output folder.
+    pub(crate) fn io_message(
+        path: &Path,
+        action: &'static str,
+        kind: std::io::ErrorKind,
+        message: impl Into<String>,
+    ) -> Self {
+        Error::io(path, action, std::io::Error::new(kind, message.into()))
+    }
+
     pub(crate) fn gltf(
         path: &Path,
         pointer: impl Into<String>,
@@ -117,7 +128,20 @@ impl fmt::Display for Error {
                 path,
                 action,
                 source,
-            } => write!(f, "{}: error {action}: {source}", path.display()),
+            } => {
+                let path = path.display();
+                match source.kind() {
+                    std::io::ErrorKind::IsADirectory => {
+                        write!(f, "{path}: a directory, not a file")
+                    }
+                    std::io::ErrorKind::NotFound if *action == "reading" => {
+                        write!(f, "{path}: no such file")
+                    }
+                    // Errors marey-io words itself (see `Error::io_message`) read alone.
+                    _ if source.get_ref().is_some() => write!(f, "{path}: {source}"),
+                    _ => write!(f, "{path}: error {action}: {source}"),
+                }
+            }
             Error::Syntax {
                 path,
                 line,
@@ -156,5 +180,18 @@ impl std::error::Error for Error {
             Error::Engine { source, .. } => Some(source),
             _ => None,
         }
+    }
+}
+
+/// `n` and the noun, plural unless `n` is 1: `1 frame`, `3 frames`, `2 matrices`.
+pub(crate) fn count(n: usize, noun: &str) -> String {
+    if n == 1 {
+        format!("1 {noun}")
+    } else if let Some(stem) = noun.strip_suffix("ix") {
+        format!("{n} {stem}ices")
+    } else if let Some(stem) = noun.strip_suffix("ex") {
+        format!("{n} {stem}ices")
+    } else {
+        format!("{n} {noun}s")
     }
 }

@@ -4,7 +4,7 @@
 use std::path::Path;
 
 use super::{Bvh, BvhJoint, Channel};
-use crate::error::{Error, Result};
+use crate::error::{count, Error, Result};
 
 /// A cursor over the file's bytes that counts lines.
 struct Lexer<'a> {
@@ -157,6 +157,9 @@ pub(super) fn parse(bytes: &[u8], path: &Path) -> Result<Bvh> {
     // A UTF-8 byte-order mark is tolerated.
     if bytes.starts_with(&[0xef, 0xbb, 0xbf]) {
         lx.pos = 3;
+    }
+    if bytes[lx.pos..].trim_ascii().is_empty() {
+        return Err(lx.err(1, "an empty file", "`HIERARCHY` (a BVH file)"));
     }
     lx.expect_keyword("HIERARCHY")?;
 
@@ -357,7 +360,7 @@ fn parse_motion(
     let total = frame_count.checked_mul(channel_count).ok_or_else(|| {
         lx.err(
             line,
-            format!("{frame_count} frames"),
+            count(frame_count, "frame"),
             "a frame count that fits in memory",
         )
     })?;
@@ -393,9 +396,10 @@ fn parse_motion(
         if k >= channel_count {
             return Err(lx.err(
                 line,
-                format!("more than {channel_count} values"),
+                format!("more than {}", count(channel_count, "value")),
                 format!(
-                    "{channel_count} values on frame {} (the channels declared in HIERARCHY)",
+                    "{} on frame {} (the channels declared in HIERARCHY)",
+                    count(channel_count, "value"),
                     frame + 1
                 ),
             ));
@@ -440,8 +444,8 @@ fn parse_motion(
     if frame < frame_count && channel_count > 0 {
         return Err(lx.err(
             line.saturating_sub(1).max(1),
-            format!("the end of the file after {frame} frames"),
-            format!("{frame_count} frames (as `Frames:` says)"),
+            format!("the end of the file after {}", count(frame, "frame")),
+            format!("{} (as `Frames:` says)", count(frame_count, "frame")),
         ));
     }
     // Anything but whitespace after the declared frames is reported, not read.
@@ -452,9 +456,10 @@ fn parse_motion(
             .count();
         if extra > 0 {
             warnings.push(format!(
-                "{}:{line}: {extra} non-empty lines after the {frame_count} frames declared by \
-                 `Frames:` were ignored",
-                lx.path.display()
+                "{}:{line}: {} after the {} declared by `Frames:` ignored",
+                lx.path.display(),
+                count(extra, "non-empty line"),
+                count(frame_count, "frame")
             ));
         }
     }
@@ -470,9 +475,10 @@ fn count_error(
 ) -> Error {
     lx.err(
         line,
-        format!("{got} values"),
+        count(got, "value"),
         format!(
-            "{channel_count} values on frame {} (the channels declared in HIERARCHY)",
+            "{} on frame {} (the channels declared in HIERARCHY)",
+            count(channel_count, "value"),
             frame + 1
         ),
     )

@@ -14,8 +14,49 @@ use marey::f64::{Mat4, Quat, Vec3};
 
 use super::accessor::{self, Buffers};
 use super::mesh;
-use crate::error::{Error, Result};
+use crate::error::{count, Error, Result};
 use crate::scene::{Mesh, MeshInstance, Scene, SceneRoots, Source};
+
+/// Refuses, in words a user recognises, a file that is empty or neither GLB (the `glTF` magic)
+/// nor a glTF JSON document (a `{` first, after an optional byte-order mark and whitespace).
+fn check_looks_like_gltf(path: &Path, bytes: &[u8], json_bytes: &[u8]) -> Result<()> {
+    if bytes.is_empty() {
+        return Err(Error::gltf(
+            path,
+            "",
+            "empty file: expected a glTF (JSON) or GLB file",
+        ));
+    }
+    let text = json_bytes
+        .strip_prefix(&[0xef, 0xbb, 0xbf])
+        .unwrap_or(json_bytes)
+        .trim_ascii_start();
+    if text.first() == Some(&b'{') {
+        return Ok(());
+    }
+    let what = if bytes.starts_with(b"glTF") {
+        "a GLB file whose JSON chunk"
+    } else {
+        "the file"
+    };
+    let found = if text.is_empty() {
+        "only whitespace".to_string()
+    } else {
+        let head: String = String::from_utf8_lossy(&text[..text.len().min(12)])
+            .chars()
+            .map(|c| if c.is_control() { '.' } else { c })
+            .collect();
+        format!("{what} starts with {head:?}")
+    };
+    Err(Error::gltf(
+        path,
+        "",
+        format!(
+            "not a glTF or GLB file: expected a JSON object (.gltf) or the GLB magic \"glTF\", \
+             found {found}"
+        ),
+    ))
+}
 
 /// Splits a GLB container into its JSON and BIN chunks, checking every length.
 fn split_glb<'a>(path: &Path, b: &'a [u8]) -> Result<(&'a [u8], Option<&'a [u8]>)> {
@@ -26,8 +67,8 @@ fn split_glb<'a>(path: &Path, b: &'a [u8]) -> Result<(&'a [u8], Option<&'a [u8]>
     };
     if b.len() < 20 {
         return Err(bad(format!(
-            "{} bytes, shorter than the 20-byte minimum",
-            b.len()
+            "{}, shorter than the 20-byte minimum",
+            count(b.len(), "byte")
         )));
     }
     let version = u32_at(4).unwrap_or(0);
@@ -84,6 +125,7 @@ pub(crate) fn load_bytes(bytes: &[u8], path: &Path) -> Result<Scene> {
     } else {
         (bytes, None)
     };
+    check_looks_like_gltf(path, bytes, json_bytes)?;
     let mut warnings = Vec::new();
     let file = path.display().to_string();
     // Fast path: the document straight into the crate's model, plus a cheap pass that only
@@ -316,9 +358,9 @@ pub(crate) fn load_bytes(bytes: &[u8], path: &Path) -> Result<Scene> {
                     path,
                     ptr,
                     format!(
-                        "{} matrices for {} joints",
-                        d.values.len() / 16,
-                        joints.len()
+                        "{} for {}",
+                        count(d.values.len() / 16, "matrix"),
+                        count(joints.len(), "joint")
                     ),
                 ));
             }
@@ -522,8 +564,9 @@ pub(crate) fn load_bytes(bytes: &[u8], path: &Path) -> Result<Scene> {
                     path,
                     optr.clone(),
                     format!(
-                        "{found} output elements for {} keys of {} interpolation: expected {expected}",
-                        times.len(),
+                        "{} for {} of {} interpolation: expected {expected}",
+                        count(found, "output element"),
+                        count(times.len(), "key"),
                         interp_name(ip)
                     ),
                 )
