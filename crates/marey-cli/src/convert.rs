@@ -45,5 +45,6 @@ pub fn run(
             scene.clips.len()
         );
     }
+    crate::report_scene_written(output, &scene, Some(clip), fps);
     Ok(())
 }

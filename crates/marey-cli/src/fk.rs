@@ -1,10 +1,17 @@
 //! `marey fk`: world positions of every joint on every frame of a clip.
 //!
-//! Frames are at `0, dt, 2 dt, ...` over `[0, duration]` (a last frame within a thousandth of a
-//! frame past the end included), `dt = 1 / fps` or the clip's natural frame time (BVH's frame
-//! time; a baked clip's key spacing). Joints are every node of the file in node-index order.
+//! Frames are at `i / fps` seconds from 0 while before the clip's end, then the end itself (a
+//! frame within a thousandth of a frame of the end gives way to it), `fps` as given or the
+//! clip's natural rate (BVH's frame time; a baked clip's key spacing). Times print as the
+//! shortest decimal that reads back as the same number ([`crate::seconds`]). Joints are every
+//! node of the file in node-index order.
 //!
-//! - `.npy`: NPY 1.0, `'<f8'`, shape `(frames, joints, 3)`, C order.
+//! - `.npy`: NPY 1.0, `'<f8'`, shape `(frames, joints, 3)`, C order; beside it `FILE.npy.json`
+//!   (`walk.npy` → `walk.npy.json`): `{"positions": "walk.npy", "shape": [F, J, 3], "clip",
+//!   "names": [J], "parents": [J], "times": [F]}`, so that the array carries its joints.
+//! - `.npz` (as `numpy.savez` writes it, stored): `positions` `(frames, joints, 3)` `'<f8'`,
+//!   `names` `(joints,)` `'<U'`, `parents` `(joints,)` `'<i8'` (-1 for a root), `times`
+//!   `(frames,)` `'<f8'`; `numpy.load` reads it without `allow_pickle`.
 //! - `.csv`: a header `frame,time,<name>.x,<name>.y,<name>.z,...` (`#N` for unnamed nodes), then
 //!   one row per frame.
 //! - `.json`: `{"clip", "frame_time", "times": [F], "joints": [{"index", "name", "parent"}],
@@ -22,7 +29,11 @@ use marey::f64::anim::{local_to_model_batch, Transform};
 use marey::f64::Mat4;
 use serde_json::json;
 
-use crate::{check_extension, display_name, frame_time, io_error, load, pick_clip, user_error};
+use crate::npz;
+use crate::{
+    check_extension, display_name, frame_time, io_error, load, pick_clip, report_written, seconds,
+    user_error, written_line,
+};
 
 /// Frames per progress step.
 const CHUNK: usize = 256;
@@ -34,16 +45,12 @@ const LONG_WORK: usize = 200_000;
 pub struct Positions {
     /// Frame times, seconds.
     pub times: Vec<f64>,
+    /// Frames per second (the spacing of `times` but the last).
+    pub rate: f64,
     /// Number of joints.
     pub joints: usize,
     /// The positions.
     pub values: Vec<f64>,
-}
-
-/// The frame times `0, dt, ...` covering `[0, duration]`, as marey-io samples them.
-fn frame_times(duration: f64, dt: f64) -> Vec<f64> {
-    let n = ((duration / dt) + 1e-3).floor() as usize + 1;
-    (0..n).map(|f| f as f64 * dt).collect()
 }
 
 /// World positions of every joint of `scene` over clip `clip` (rest pose, one frame, for `None`).
@@ -51,26 +58,30 @@ pub fn positions(
     scene: &marey_io::Scene,
     path: &Path,
     clip: Option<usize>,
-    dt: Option<f64>,
+    fps: Option<f64>,
 ) -> Result<Positions> {
     let sk = &scene.skeleton;
     let nj = sk.num_joints();
-    let times = match clip {
-        None => vec![0.0],
+    let (times, rate) = match clip {
+        None => (vec![0.0], 0.0),
         Some(c) => {
             let clip = &scene.clips[c];
-            let dt = dt.unwrap_or_else(|| marey_io::convert::natural_frame_time(scene, clip));
-            let frames = (clip.duration() / dt) + 1.0;
+            let rate =
+                fps.unwrap_or_else(|| 1.0 / marey_io::convert::natural_frame_time(scene, clip));
+            let frames = clip.duration() * rate + 2.0;
             if !(frames.is_finite() && frames <= 10_000_000.0) {
                 return Err(user_error(
                     path,
                     format!(
-                        "{frames:.0} frames at {dt} s over {} s is too many",
-                        clip.duration()
+                        "{frames:.0} frames at {} fps over {} s is too many",
+                        rate,
+                        seconds(clip.duration())
                     ),
                 ));
             }
-            frame_times(clip.duration(), dt)
+            let times = marey_io::frame_times(clip.duration(), 1.0 / rate, path)
+                .map_err(crate::io_error)?;
+            (times, rate)
         }
     };
     let nf = times.len();
@@ -116,35 +127,10 @@ pub fn positions(
     bar.finish_and_clear();
     Ok(Positions {
         times,
+        rate,
         joints: nj,
         values,
     })
-}
-
-/// The bytes of an NPY 1.0 file of `values` (float64, little-endian, C order) with `shape`.
-pub fn npy_bytes(values: &[f64], shape: &[usize]) -> Vec<u8> {
-    let dims: Vec<String> = shape.iter().map(usize::to_string).collect();
-    let shape_text = if dims.len() == 1 {
-        format!("({},)", dims[0])
-    } else {
-        format!("({})", dims.join(", "))
-    };
-    let mut header = format!("{{'descr': '<f8', 'fortran_order': False, 'shape': {shape_text}, }}");
-    // magic (6) + version (2) + header length (2) + header, padded with spaces and ended with
-    // '\n' to a multiple of 64 bytes.
-    let total = (10 + header.len() + 1).div_ceil(64) * 64;
-    while 10 + header.len() + 1 < total {
-        header.push(' ');
-    }
-    header.push('\n');
-    let mut bytes = Vec::with_capacity(total + values.len() * 8);
-    bytes.extend_from_slice(b"\x93NUMPY\x01\x00");
-    bytes.extend_from_slice(&(header.len() as u16).to_le_bytes());
-    bytes.extend_from_slice(header.as_bytes());
-    for v in values {
-        bytes.extend_from_slice(&v.to_le_bytes());
-    }
-    bytes
 }
 
 /// A CSV field, quoted when it holds a comma, quote or line break.
@@ -158,11 +144,11 @@ fn csv_field(s: &str) -> String {
 
 /// Runs `marey fk`.
 pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Result<()> {
-    let ext = check_extension(dest, &["npy", "csv", "json"])?;
-    let dt = frame_time(path, fps)?;
+    let ext = check_extension(dest, &["npy", "npz", "csv", "json"])?;
+    frame_time(path, fps)?;
     let scene = load(path)?;
     let clip = pick_clip(&scene, path, clip)?;
-    let p = positions(&scene, path, clip, dt)?;
+    let p = positions(&scene, path, clip, fps)?;
     let sk = &scene.skeleton;
     let nj = p.joints;
     let nf = p.times.len();
@@ -173,8 +159,43 @@ pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Re
                 .ok_or_else(|| user_error(path, format!("node {r} is not in the skeleton")))
         })
         .collect::<Result<_>>()?;
+    let names: Vec<&str> = by_raw.iter().map(|&j| sk.name(j).unwrap_or("")).collect();
+    let parents: Vec<i64> = by_raw
+        .iter()
+        .map(|&j| sk.parent(j).map_or(-1, |q| sk.raw_index(q) as i64))
+        .collect();
+    let positions = || npz::npy("<f8", &[nf, nj, 3], &npz::f64s(&p.values));
+    let mut sidecar = None;
     let bytes = match ext.as_str() {
-        "npy" => npy_bytes(&p.values, &[nf, nj, 3]),
+        "npy" => {
+            let doc = json!({
+                "positions": dest.file_name().map(|n| n.to_string_lossy()),
+                "shape": [nf, nj, 3],
+                "clip": clip.map(|c| scene.clips[c].name()),
+                "names": names,
+                "parents": parents,
+                "times": p.times,
+            });
+            let mut b = serde_json::to_vec(&doc)?;
+            b.push(b'\n');
+            sidecar = Some((sidecar_path(dest), b));
+            positions()
+        }
+        "npz" => {
+            let (names_type, names_data) = npz::strings(&names);
+            let entries = [
+                ("positions", positions()),
+                ("names", npz::npy(&names_type, &[nj], &names_data)),
+                ("parents", npz::npy("<i8", &[nj], &npz::i64s(&parents))),
+                ("times", npz::npy("<f8", &[nf], &npz::f64s(&p.times))),
+            ];
+            npz::npz(&entries).ok_or_else(|| {
+                user_error(
+                    dest,
+                    "over 4 GiB, more than an .npz without ZIP64 holds: write .npy",
+                )
+            })?
+        }
         "csv" => {
             let mut s = String::from("frame,time");
             for &j in &by_raw {
@@ -185,7 +206,7 @@ pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Re
             }
             s.push('\n');
             for (f, t) in p.times.iter().enumerate() {
-                write!(s, "{f},{t}")?;
+                write!(s, "{f},{}", seconds(*t))?;
                 for v in &p.values[f * nj * 3..(f + 1) * nj * 3] {
                     write!(s, ",{v}")?;
                 }
@@ -194,16 +215,8 @@ pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Re
             s.into_bytes()
         }
         _ => {
-            let joints: Vec<_> = by_raw
-                .iter()
-                .enumerate()
-                .map(|(raw, &j)| {
-                    json!({
-                        "index": raw,
-                        "name": sk.name(j).unwrap_or(""),
-                        "parent": sk.parent(j).map_or(-1, |q| sk.raw_index(q) as i64),
-                    })
-                })
+            let joints: Vec<_> = (0..nj)
+                .map(|raw| json!({"index": raw, "name": names[raw], "parent": parents[raw]}))
                 .collect();
             let positions: Vec<Vec<[f64; 3]>> = (0..nf)
                 .map(|f| {
@@ -215,7 +228,7 @@ pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Re
                         .collect()
                 })
                 .collect();
-            let frame_time = if nf > 1 { p.times[1] - p.times[0] } else { 0.0 };
+            let frame_time = if nf > 1 { 1.0 / p.rate } else { 0.0 };
             let doc = json!({
                 "clip": clip.map(|c| scene.clips[c].name()),
                 "frame_time": frame_time,
@@ -228,5 +241,27 @@ pub fn run(path: &Path, clip: Option<&str>, fps: Option<f64>, dest: &Path) -> Re
             b
         }
     };
-    marey_io::write_atomic(dest, &bytes).map_err(io_error)
+    marey_io::write_atomic(dest, &bytes).map_err(io_error)?;
+    let duration = p.times.last().map_or(0.0, |t| t - p.times[0]);
+    match sidecar {
+        Some((side, b)) => {
+            marey_io::write_atomic(&side, &b).map_err(io_error)?;
+            eprintln!(
+                "{} (joint names, parents and times in {})",
+                written_line(dest, nj, nf, duration),
+                side.display()
+            );
+        }
+        None => report_written(dest, nj, nf, duration),
+    }
+    Ok(())
+}
+
+/// The JSON file written beside an `.npy` output: the same path with `.json` appended
+/// (`walk.npy` → `walk.npy.json`).
+#[must_use]
+pub fn sidecar_path(npy: &Path) -> std::path::PathBuf {
+    let mut name = npy.as_os_str().to_owned();
+    name.push(".json");
+    name.into()
 }

@@ -18,7 +18,10 @@ use std::path::Path;
 use anyhow::Result;
 use marey::f64::Vec3;
 
-use crate::{check_extension, check_time, load, pick_clip, user_error, Format};
+use crate::{
+    check_extension, check_time, clip_time, count, load, pick_clip, user_error, written_line,
+    Format,
+};
 
 /// One deformed primitive.
 pub struct Posed {
@@ -221,7 +224,7 @@ impl Frames {
                     ));
                 }
                 check_time(path, t)?;
-                Ok(vec![t])
+                Ok(vec![clip_time(scene, path, clip, Some(t))?])
             }
             (None, Some(fps)) => {
                 let dt = crate::frame_time(path, Some(fps))?.unwrap_or(1.0);
@@ -238,11 +241,7 @@ impl Frames {
                 let times = marey_io::frame_times(to - from, dt, path).map_err(crate::io_error)?;
                 Ok(times.into_iter().map(|t| from + t).collect())
             }
-            (None, None) if clip.is_none() => Ok(vec![0.0]),
-            (None, None) => Err(user_error(
-                path,
-                "give --time T (one pose) or --fps F (frames over the clip)",
-            )),
+            (None, None) => Ok(vec![clip_time(scene, path, clip, None)?]),
         }
     }
 }
@@ -347,21 +346,19 @@ pub fn run(
                 table(frame, out)?;
             }
         }
-        (None, Some(d)) => {
-            let v: usize = posed[0].iter().map(|p| p.positions.len()).sum();
-            let f: usize = posed[0].iter().map(|p| p.triangles.len()).sum();
-            writeln!(
-                out,
-                "{}: {} primitives, {v} vertices, {f} triangles{}",
-                d.display(),
-                posed[0].len(),
-                if times.len() > 1 {
-                    format!(", {} frames", times.len())
-                } else {
-                    String::new()
-                }
-            )?;
-        }
+        (None, Some(_)) => {}
+    }
+    if let Some(d) = dest {
+        let v: usize = posed[0].iter().map(|p| p.positions.len()).sum();
+        let f: usize = posed[0].iter().map(|p| p.triangles.len()).sum();
+        let span = times.last().unwrap_or(&0.0) - times.first().unwrap_or(&0.0);
+        eprintln!(
+            "{}; {}, {}, {}",
+            written_line(d, scene.skeleton.num_joints(), times.len(), span),
+            count(posed[0].len(), "primitive"),
+            count(v, "vertex"),
+            count(f, "triangle")
+        );
     }
     Ok(())
 }

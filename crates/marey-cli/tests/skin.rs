@@ -121,7 +121,7 @@ fn obj_and_ply_are_written_and_read_back() {
     let want = points(&serde_json::from_str::<Value>(&json).unwrap()["meshes"][0]["positions"]);
 
     let objp = dir.join("fox.obj");
-    let summary = ok(&[
+    let out = common::marey(&[
         "skin",
         f,
         "--clip",
@@ -131,6 +131,8 @@ fn obj_and_ply_are_written_and_read_back() {
         "--out",
         objp.to_str().unwrap(),
     ]);
+    assert!(out.status.success() && out.stdout.is_empty());
+    let summary = String::from_utf8(out.stderr).unwrap();
     assert!(
         summary.contains("1728 vertices") && summary.contains("576 triangles"),
         "{summary}"
@@ -213,7 +215,10 @@ fn user_errors() {
     let dir = tmpdir("skin-err");
     let missing = dir.join("nope.glb");
     let m = missing.to_str().unwrap();
-    fails(&["skin", m, "--time", "0"], &[m, "No such file"]);
+    fails(
+        &["skin", m, "--time", "0"],
+        &[&format!("{m}: no such file")],
+    );
     let Some(fox) = data(FOX) else { return };
     let f = fox.to_str().unwrap();
     fails(
