@@ -164,13 +164,10 @@ pub fn natural_frame_time(scene: &Scene, clip: &Clip) -> f64 {
     }
 }
 
-/// The frame times of a clip of `duration` seconds sampled every `frame_time` seconds: `i / fps`
-/// for `i = 0, 1, ...` (`fps = 1 / frame_time`, snapped to a whole number within 1e-9, so that
-/// 10 fps gives 0.6, not 0.6000000000000001), and the clip's end as the last frame: a grid time
-/// within a thousandth of a frame of the end (durations stored in f32 fall a little short or
-/// long) is replaced by the end itself, otherwise the end is added after the last whole frame.
-/// So the frames never cut the end off, and no two of them are closer than a thousandth of a
-/// frame (nor equal in single precision, for any frame rate up to a million).
+/// The frame times of a clip of `duration` seconds sampled every `frame_time` seconds: the
+/// engine's [`frame_times`](marey::f64::anim::frame_times) from 0 to `duration` at
+/// `1 / frame_time` frames per second (`i / fps`, then the clip's end as the last frame, no two
+/// equal in single precision), with the arguments checked.
 ///
 /// # Errors
 /// [`Error::Unsupported`] naming `path` for a frame time that is not positive and finite, a
@@ -188,27 +185,18 @@ pub fn frame_times(duration: f64, frame_time: f64, path: &Path) -> Result<Vec<f6
             format!("clip duration {duration}: expected a finite time >= 0"),
         ));
     }
-    let fps = 1.0 / frame_time;
-    let fps = if (fps - fps.round()).abs() <= 1e-9 * fps {
-        fps.round()
-    } else {
-        fps
-    };
-    let frames = duration * fps;
+    let frames = duration / frame_time;
     if frames > 1e7 {
         return Err(Error::unsupported(
             path,
             format!("{} frames is too many", frames.ceil() + 1.0),
         ));
     }
-    let n = (frames + 1e-3).floor() as usize;
-    let mut times: Vec<f64> = (0..=n).map(|i| i as f64 / fps).collect();
-    if (frames - n as f64).abs() <= 1e-3 {
-        times[n] = duration;
-    } else {
-        times.push(duration);
-    }
-    Ok(times)
+    Ok(marey::f64::anim::frame_times(
+        0.0,
+        duration,
+        1.0 / frame_time,
+    ))
 }
 
 /// `clip` sampled at [`frame_times`] (every `frame_time` seconds, and its end): poses frame-major

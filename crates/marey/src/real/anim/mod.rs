@@ -69,6 +69,7 @@ use super::prelude::*;
 pub mod blend;
 pub mod clip;
 pub mod fk;
+pub mod frames;
 mod plan;
 pub mod playback;
 pub mod raw_clip;
@@ -84,6 +85,7 @@ pub use clip::{Clip, MorphTrack, Track};
 pub use fk::{
     local_to_model, local_to_model_batch, local_to_model_from, local_to_model_with, model_positions,
 };
+pub use frames::frame_times;
 pub use playback::{Looping, Playback};
 pub use raw_clip::{Interpolation, RawClip, RawMorphTrack, RawTrack};
 pub use sample::SamplingCursor;

@@ -7,7 +7,9 @@
 //! Every joint the clip animates, and every chain joint, gets a translation, rotation and scale
 //! track with one key per frame; morph-weight tracks are copied unchanged.
 
-use super::super::anim::{Clip, Interpolation, RawClip, RawMorphTrack, RawTrack, Skeleton};
+use super::super::anim::{
+    frame_times, Clip, Interpolation, RawClip, RawMorphTrack, RawTrack, Skeleton,
+};
 use super::super::prelude::*;
 use super::{solve, Chain, IkOptions, IkResult, Target, TwoBoneIk, Workspace};
 
@@ -178,37 +180,6 @@ fn goal_at(goal: &BakeGoal, plant: Vec3, fade: Real, t: Real) -> (Vec3, Real) {
             (p, 1.0)
         }
     }
-}
-
-/// The bake's frame times: `t0 + f / rate` for `f = 0, 1, ...` while before `t1`, then `t1`
-/// itself, the clip's own end time, as the last frame.
-///
-/// Key times are saved as single-precision floats (glTF), and a clip read from such a file ends
-/// on an f32 time (Fox's Survey: 82/24 s is 3.4166666666666665 in f64, its last key
-/// 3.4166667461395264): a frame is left out where it would fall on `t1` or within a thousandth
-/// of a frame before it, or where it would be equal in f32 to `t1` or to the frame before it,
-/// so no two keys the bake makes collide when written.
-fn frame_times(t0: Real, t1: Real, rate: Real) -> Vec<Real> {
-    // A no-op cast in the f32 build.
-    #[allow(clippy::unnecessary_cast)]
-    let same_f32 = |a: Real, b: Real| a as f32 == b as f32;
-    let near_end = |t: Real| t >= t1 || (t1 - t) * rate < 1e-3 || same_f32(t, t1);
-    let n = ((t1 - t0) * rate + 1e-3).floor().max(0.0) as usize;
-    let mut times: Vec<Real> = Vec::with_capacity(n + 2);
-    times.push(t0);
-    for f in 1..=n {
-        let t = t0 + f as Real / rate;
-        if near_end(t) {
-            break;
-        }
-        if !times.last().is_some_and(|&p| same_f32(p, t)) {
-            times.push(t);
-        }
-    }
-    if times.last().is_some_and(|&t| t < t1) {
-        times.push(t1);
-    }
-    times
 }
 
 /// Applies a solver to `chain` on every frame of `clip` (see the module docs).
