@@ -190,9 +190,35 @@ pub fn run(path: &Path, out: &mut impl Write) -> Result<()> {
         )?;
     }
 
-    writeln!(out, "warnings: {}", scene.warnings.len())?;
-    for w in &scene.warnings {
+    let names = repeated_names(&scene);
+    writeln!(out, "warnings: {}", scene.warnings.len() + names.len())?;
+    for w in scene.warnings.iter().chain(&names) {
         writeln!(out, "  {}", w.replace('\n', " "))?;
     }
     Ok(())
+}
+
+/// One warning per name that several nodes share, saying which node the name picks (marey-io's
+/// rule: the one skin joint among them) or that only `#N` tells them apart.
+fn repeated_names(scene: &marey_io::Scene) -> Vec<String> {
+    let sk = &scene.skeleton;
+    scene
+        .repeated_names()
+        .into_iter()
+        .map(|(name, nodes)| {
+            let list: Vec<String> = nodes.iter().map(|n| format!("#{n}")).collect();
+            let (last, rest) = list.split_last().expect("a repeated name has two nodes");
+            let shared = format!(
+                "name {name:?} shared by nodes {} and {last}",
+                rest.join(", ")
+            );
+            match scene.find_joint(&name) {
+                Ok(j) => format!(
+                    "{shared}: the name picks the skin joint #{}; give the others as #N",
+                    sk.raw_index(j)
+                ),
+                Err(_) => format!("{shared}: the name is ambiguous; give them as #N"),
+            }
+        })
+        .collect()
 }

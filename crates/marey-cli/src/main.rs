@@ -244,15 +244,8 @@ pub fn pick_clip(
 
 /// The runtime joint of a node given by name or `#N`.
 pub fn pick_joint(scene: &marey_io::Scene, path: &Path, joint: &str) -> anyhow::Result<usize> {
-    scene.find_joint(joint).ok_or_else(|| {
-        user_error(
-            path,
-            format!(
-                "no node {joint:?}: give a name or #N with N < {}",
-                scene.skeleton.num_joints()
-            ),
-        )
-    })
+    // marey-io's rule (a repeated name picks the one skin joint), its message with the file.
+    scene.find_joint(joint).map_err(|e| user_error(path, e))
 }
 
 /// A frame rate as a frame time, refusing rates that are not positive and finite.

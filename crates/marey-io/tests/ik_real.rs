@@ -124,7 +124,7 @@ fn check_file(path: &str, three: [&str; 3], long: [&str; 2], seed: u64) {
     let j = |n: &str| {
         scene
             .find_joint(n)
-            .unwrap_or_else(|| panic!("{path}: no joint {n}"))
+            .unwrap_or_else(|e| panic!("{path}: {e}"))
     };
     let file = std::path::Path::new(path)
         .file_name()
