@@ -39,8 +39,26 @@ def best_of(repeat: int, fn) -> float:
     return best
 
 
+def parent_first(parents):
+    """The joints with every parent before its children: marey's arrays are in the file's joint
+    order, in which a child may come first (glTF; a BVH file lists parents first)."""
+    order, placed = [], [False] * len(parents)
+
+    def place(i):
+        if not placed[i]:
+            if parents[i] >= 0:
+                place(parents[i])
+            placed[i] = True
+            order.append(i)
+
+    for i in range(len(parents)):
+        place(i)
+    return order
+
+
 def numpy_fk(np, parents, t, r, s):
-    """World matrices (F, J, 4, 4) of local poses t (F, J, 3), r (F, J, 4) xyzw, s (F, J, 3)."""
+    """World matrices (F, J, 4, 4) of local poses t (F, J, 3), r (F, J, 4) xyzw, s (F, J, 3),
+    joints in the file's order (``parents`` as ``Skeleton.parents`` gives them)."""
     f, j = t.shape[:2]
     x, y, z, w = r[..., 0], r[..., 1], r[..., 2], r[..., 3]
     local = np.zeros((f, j, 4, 4))
@@ -57,7 +75,8 @@ def numpy_fk(np, parents, t, r, s):
     local[..., :3, 3] = t
     local[..., 3, 3] = 1.0
     world = np.empty_like(local)
-    for i, p in enumerate(parents):
+    for i in parent_first(parents):
+        p = parents[i]
         if p < 0:
             world[:, i] = local[:, i]
         else:

@@ -3,9 +3,9 @@
 ``marey.solve_ik(skeleton, (root, tip), target)`` solves one chain of a :class:`Skeleton` (from
 ``marey.load``, or built with :func:`skeleton_from_parents`) for one target or for arrays of
 them: many frames or many characters at once, batched over the leading dimensions, in parallel,
-with the GIL released. The chain runs from ``root`` down to ``tip`` (joint names, ``"#N"`` node
-indices or runtime indices); the effector is the tip joint's origin (plus ``offset`` in its
-frame). Solvers: ``"two-bone"`` (analytic, chains of 3 joints, as ozz-animation's
+with the GIL released. The chain runs from ``root`` down to ``tip`` (joint names, ``"#N"`` or
+joint indices, in the file's node order as everywhere in marey); the effector is the tip
+joint's origin (plus ``offset`` in its frame). Solvers: ``"two-bone"`` (analytic, chains of 3 joints, as ozz-animation's
 ``IKTwoBoneJob``), ``"aim"`` (look-at, one joint, as ozz's ``IKAimJob``), ``"ccd"``, ``"fabrik"``, ``"jacobian-transpose"``, ``"jacobian-pinv"``,
 ``"jacobian-dls"`` (the default) and ``"jacobian-sdls"``. Joint limits (:class:`Hinge`,
 :class:`SwingTwist`, :class:`EulerLimit`) are honoured by every solver: no returned rotation lies
@@ -111,7 +111,7 @@ class IKResult(NamedTuple):
     iterations : ndarray of int64, shape L
         Iterations used (summed over restarts; 1 for the analytic two-bone solver).
     joints : list of int
-        The chain's joints (runtime indices), root first.
+        The chain's joints (indices), root first.
     pose : Pose
         The whole local pose, shapes L + (J, 3), L + (J, 4), L + (J, 3), with the chain's
         rotations replaced: ``skeleton.world_positions(result.pose)`` puts the effector on the
@@ -190,7 +190,7 @@ def _limits(skeleton: Skeleton, joints: list[int], limits: Any) -> list[tuple[st
         for key, lim in limits.items():
             j = skeleton.find(key)
             if j not in joints:
-                raise ValueError(f"`limits` names joint {key!r} (runtime {j}), which is not in the chain {joints}.")
+                raise ValueError(f"`limits` names joint {key!r} (joint {j}), which is not in the chain {joints}.")
             per[joints.index(j)] = lim
         return [_limit_spec(lim, f"limits[{k!r}]") for k, lim in zip(joints, per)]
     if isinstance(limits, Sequence):
@@ -283,7 +283,7 @@ def solve_ik(
     ----------
     skeleton : Skeleton
     chain : (root, tip)
-        The chain's first and last joints (names, ``"#N"`` node indices or runtime indices);
+        The chain's first and last joints (names, ``"#N"`` or joint indices);
         ``tip`` must descend from ``root``. One joint alone is a chain of one.
     target : array_like, shape (..., 3), optional
         The effector's target position(s), in model space.
@@ -441,8 +441,9 @@ def skeleton_from_parents(
 ) -> Skeleton:
     """A skeleton built in code: ``parents[i]`` the parent of joint ``i`` (-1 for a root), rest
     ``translations (J, 3)``, ``rotations (J, 4)`` ``(x, y, z, w)`` (identity by default) and
-    ``scales (J, 3)`` (1 by default), names (``"j0"``, ``"j1"``, ... by default). Joint ``i`` is
-    node ``"#i"``; the runtime order is depth-first (``Skeleton.raw_order`` maps back).
+    ``scales (J, 3)`` (1 by default), names (``"j0"``, ``"j1"``, ... by default). Joint ``i`` keeps
+    index ``i`` (``"#i"``) in every array and index of the skeleton; parents may come after their
+    children.
 
     Raises
     ------

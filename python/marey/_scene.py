@@ -7,8 +7,10 @@ by name and by index, its :class:`Skin` objects, and the warnings found (what wa
 repaired, e.g. non-unit keyframe quaternions, which are normalised). ``marey.save(path, scene)``
 writes glTF or BVH, chosen by the extension.
 
-Conventions: joints are in the skeleton's runtime order (depth-first, every parent before its
-children; ``Skeleton.raw_order`` maps to the file's node or joint indices). A local pose is three
+Conventions: joints are in the file's order everywhere: joint ``j`` is glTF node ``j`` (BVH: the
+``j``-th joint of the file, End Sites included, in the order the file lists them), the number the
+command line's ``#N`` takes; ``names``, ``parents``, every array's joint axis and every integer
+joint index use it (the engine's depth-first order stays inside). A local pose is three
 arrays, ``translations (..., J, 3)``, ``rotations (..., J, 4)`` as unit quaternions ``(x, y, z,
 w)`` (scipy's order) and ``scales (..., J, 3)``; a joint's local matrix is ``T @ R @ S`` (glTF's
 node TRS). World (model-space) matrices are ``(..., J, 4, 4)`` for column vectors (translation in
@@ -132,18 +134,18 @@ def _times(times: Any) -> np.ndarray:
 
 
 class Skeleton:
-    """A skeleton: joint names, parents (-1 for roots) and rest pose, in runtime order.
+    """A skeleton: joint names, parents (-1 for roots) and rest pose, in the file's order.
 
     Not constructed directly: ``marey.load(path).skeleton``.
 
     Attributes
     ----------
     names : list of str
-        Joint names (glTF node names, may be empty or repeated; BVH joint names).
+        Joint names (glTF node names, may be empty or repeated; BVH joint names); ``names[j]``
+        is node ``j``'s.
     parents : ndarray of int64, shape (J,)
-        The parent of each joint, ``-1`` for roots; ``parents[j] < j``.
-    raw_order : ndarray of int64, shape (J,)
-        The file's index of each joint (glTF node index, BVH joint order).
+        The parent of each joint, ``-1`` for roots (a parent may come after its child in the
+        file).
     rest_pose : Pose
         The rest (bind-time node) pose, shapes (J, 3), (J, 4), (J, 3).
     """
@@ -154,8 +156,6 @@ class Skeleton:
         self._core = core
         self._names: list[str] = list(core.names)
         self._parents = _frozen(core.parents)
-        self._raw = _frozen(core.raw_order)
-        self._subtree_end = _frozen(core.subtree_end)
         t, r, s = core.rest_pose()
         j = core.num_joints
         self._rest = Pose(_frozen(t.reshape(j, 3)), _frozen(r.reshape(j, 4)), _frozen(s.reshape(j, 3)))
@@ -177,45 +177,39 @@ class Skeleton:
         return self._parents
 
     @property
-    def raw_order(self) -> np.ndarray:
-        return self._raw
-
-    @property
     def rest_pose(self) -> Pose:
         return self._rest
 
     @property
     def roots(self) -> list[int]:
-        """The root joints (runtime indices)."""
+        """The root joints, ascending."""
         return [int(j) for j in np.flatnonzero(self._parents < 0)]
 
     def children(self, joint: Union[int, str]) -> list[int]:
-        """The children of a joint (given by index, name or ``"#N"``), in order."""
+        """The children of a joint (given by index, name or ``"#N"``), ascending."""
         j = self.find(joint)
-        return [int(c) for c in range(j + 1, int(self._subtree_end[j])) if self._parents[c] == j]
+        return [int(c) for c in np.flatnonzero(self._parents == j)]
 
     def find(self, joint: Union[int, str]) -> int:
-        """The runtime index of a joint given by name (the first in runtime order with it), by
-        ``"#N"`` (N = the file's node or joint index), or by runtime index (returned as is).
+        """The index of a joint given by name, by ``"#N"`` (the same as ``N``), or by index
+        (returned as is; negative ones count from the end).
+
+        A name that several nodes share (a glTF file may give a joint and the mesh node it moves
+        the same name) is the skin joint among them when exactly one is, the rule of the
+        command line.
 
         Raises
         ------
         KeyError
             No joint has this name.
+        ValueError
+            Several joints have this name and not exactly one of them is a skin joint (the
+            message lists them as ``#N``).
         IndexError
             ``#N`` or an int out of range.
         """
         if isinstance(joint, str):
-            if joint.startswith("#") and joint[1:].isdigit():
-                n = int(joint[1:])
-                j = self._core.joint_of_raw(n)
-                if j is None:
-                    raise IndexError(f"node #{n} out of range for {self.num_joints} nodes")
-                return int(j)
-            j = self._core.find(joint)
-            if j is None:
-                raise KeyError(f"no joint named {joint!r}")
-            return int(j)
+            return int(self._core.find(joint))
         return _index(joint, self.num_joints, "joint")
 
     def __repr__(self) -> str:
@@ -357,13 +351,13 @@ class Clip:
 
     def animated_joints(self, channel: str = "rotation") -> list[int]:
         """The joints with a track on ``channel`` (``"translation"``, ``"rotation"``,
-        ``"scale"``)."""
-        return [int(j) for j in self._core.animated(channel)]
+        ``"scale"``), ascending."""
+        return [int(j) for j in self._core.animated(self._skeleton._core, channel)]
 
     def track(self, joint: Union[int, str], channel: str) -> Optional[Track]:
         """The track of a joint (index, name or ``"#N"``) on ``channel``, or None."""
         j = self._skeleton.find(joint)
-        got = self._core.track(j, channel)
+        got = self._core.track(self._skeleton._core, j, channel)
         if got is None:
             return None
         interp, times, values = got
@@ -405,7 +399,7 @@ class Skin:
     ----------
     name : str
     joints : ndarray of int64, shape (K,)
-        Runtime joint index of each skin joint (the order a mesh's ``JOINTS_0`` refers to).
+        The joint (node index) of each skin joint, in the order a mesh's ``JOINTS_0`` refers to.
     inverse_bind_matrices : ndarray, shape (K, 4, 4)
     bind_pose : ndarray, shape (K, 4, 4)
         Each skin joint's world matrix at bind time (inverse of its inverse bind matrix).
@@ -449,7 +443,7 @@ class Skin:
         lead = w.shape[:-3]
         k = self._joints.shape[0]
         out = np.empty((int(np.prod(lead, dtype=np.int64)) * k, 16))
-        self._core.skinning_matrices(w.reshape(-1, 16), j, out)
+        self._core.skinning_matrices(self._skeleton._core, np.ascontiguousarray(w.reshape(-1, 16)), out)
         return out.reshape(lead + (k, 4, 4))
 
 

@@ -45,9 +45,22 @@ def fk(skeleton: marey.Skeleton, pose: marey.Pose) -> np.ndarray:
     local[..., :3, :3] = R.from_quat(r.reshape(-1, 4)).as_matrix().reshape(lead + (j, 3, 3)) * s[..., None, :]
     local[..., :3, 3] = t
     local[..., 3, 3] = 1.0
-    world = np.empty_like(local)
-    for k, p in enumerate(skeleton.parents):
+    world = np.full_like(local, np.nan)
+    parents = [int(p) for p in skeleton.parents]
+    done = [False] * j
+
+    def visit(k: int) -> None:
+        # The file's order: a parent may come after its child.
+        p = parents[k]
+        if done[k]:
+            return
+        if p >= 0:
+            visit(p)
         world[..., k, :, :] = local[..., k, :, :] if p < 0 else world[..., p, :, :] @ local[..., k, :, :]
+        done[k] = True
+
+    for k in range(j):
+        visit(k)
     return world
 
 
@@ -321,6 +334,25 @@ def test_robot_two_feet_by_node_index() -> None:
     assert res.joints == [sk.find("#38"), upper, lower]
     assert res.reached
     np.testing.assert_allclose(fk(sk, res.pose)[lower, :3, 3], want, atol=1e-6)
+
+
+def test_chains_by_node_index() -> None:
+    """Integer joints are node indices, as "#N" and the command line's: on Fox (whose node 18 is
+    depth-first joint 17) the leg b_LeftLeg01_015 (#18) .. b_LeftFoot01_017 (#20) is (18, 20), and
+    the result's joints and pose are by node index too."""
+    scene = marey.load(need(FOX))
+    sk, walk = scene.skeleton, scene.clips["Walk"]
+    assert [sk.names[k] for k in (18, 19, 20)] == ["b_LeftLeg01_015", "b_LeftLeg02_016", "b_LeftFoot01_017"]
+    target = _reachable_from_clip(sk, walk, (18, 20), np.array([0.1, 0.5]))[0]
+    res = marey.solve_ik(sk, (18, 20), target, clip=walk, times=0.1)
+    assert res.joints == [18, 19, 20] and bool(res.reached)
+    np.testing.assert_allclose(fk(sk, res.pose)[20, :3, 3], target, atol=1e-3)
+    by_name = marey.solve_ik(sk, ("#18", "b_LeftFoot01_017"), target, clip=walk, times=0.1)
+    np.testing.assert_array_equal(by_name.rotations, res.rotations)
+    baked = marey.bake_ik(walk, (18, 20), plant=(0.2, 0.3), fps=30, solver="two-bone")
+    planted = fk(sk, walk.sample(0.2))[20, :3, 3]
+    world = fk(sk, baked.clip.sample(baked.times[baked.active]))
+    np.testing.assert_allclose(world[:, 20, :3, 3], np.broadcast_to(planted, (int(baked.active.sum()), 3)), atol=4e-3)
 
 
 def test_fox_legs_with_a_knee_hinge() -> None:

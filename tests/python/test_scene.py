@@ -8,8 +8,10 @@ walk01_pos.csv answer key, and save -> load round trips.
 from __future__ import annotations
 
 import csv
+import json
 import os
 import pathlib
+import struct
 import threading
 
 import numpy as np
@@ -28,6 +30,7 @@ CMU = DATA / "bvh" / "cmu-cgspeed" / "01_01.bvh"
 WALK = DATA / "bvh" / "bvh-toolbox" / "walk01.bvh"
 WALK_POS = DATA / "bvh" / "bvh-toolbox" / "walk01_pos.csv"
 SIMPLE_SKIN = DATA / "khronos-sample-models" / "via-bevy" / "SimpleSkin.gltf"
+THREE_WORLD = DATA / "answers" / "gltf-world-three-r187.json"
 
 
 def need(path: pathlib.Path) -> pathlib.Path:
@@ -52,7 +55,8 @@ def cmu() -> marey.Scene:
 
 
 def numpy_fk(parents: np.ndarray, t: np.ndarray, q: np.ndarray, s: np.ndarray, root: np.ndarray | None = None) -> np.ndarray:
-    """World matrices (..., J, 4, 4) by the textbook recursion, independent of marey."""
+    """World matrices (..., J, 4, 4) by the textbook recursion, independent of marey. Joints in
+    any order (a parent may come after its child, as in a glTF file's node order)."""
     lead = t.shape[:-2]
     j = t.shape[-2]
     local = np.zeros(lead + (j, 4, 4))
@@ -60,14 +64,32 @@ def numpy_fk(parents: np.ndarray, t: np.ndarray, q: np.ndarray, s: np.ndarray, r
     local[..., :3, :3] = rot * s[..., None, :]  # R @ diag(s)
     local[..., :3, 3] = t
     local[..., 3, 3] = 1.0
-    world = np.empty_like(local)
+    world = np.full_like(local, np.nan)
     base = np.broadcast_to(np.eye(4) if root is None else root, lead + (4, 4))
-    for i in range(j):
-        p = parents[i]
-        assert p < i
+    done = [False] * j
+
+    def visit(i: int) -> None:
+        if done[i]:
+            return
+        p = int(parents[i])
+        if p >= 0:
+            visit(p)
         above = base if p < 0 else world[..., p, :, :]
         world[..., i, :, :] = above @ local[..., i, :, :]
+        done[i] = True
+
+    for i in range(j):
+        visit(i)
     return world
+
+
+def gltf_json(path: pathlib.Path) -> dict:
+    """The JSON of a .glb (its first chunk) or .gltf, read here without marey."""
+    data = path.read_bytes()
+    if data[:4] == b"glTF":
+        (length,) = struct.unpack_from("<I", data, 12)
+        return json.loads(data[20 : 20 + length])
+    return json.loads(data)
 
 
 # --- loading and shapes ---------------------------------------------------------------------
@@ -88,17 +110,94 @@ def test_fox_scene(fox: marey.Scene) -> None:
     assert len(sk) == sk.num_joints == len(sk.names) == sk.parents.shape[0]
     assert sk.num_joints >= 24  # every node, joints or not
     assert sk.parents.dtype == np.int64
-    assert sk.parents[0] == -1 and np.all(sk.parents < np.arange(sk.num_joints))
-    assert sorted(sk.raw_order.tolist()) == list(range(sk.num_joints))
+    assert sk.parents[0] == -1 and np.all((sk.parents >= -1) & (sk.parents < sk.num_joints))
     t, q, s = sk.rest_pose
     assert t.shape == (sk.num_joints, 3) and q.shape == (sk.num_joints, 4) and s.shape == (sk.num_joints, 3)
     np.testing.assert_allclose(np.linalg.norm(q, axis=1), 1.0, atol=1e-12)
     head = sk.find("b_Head_05")
     assert sk.names[head] == "b_Head_05"
-    assert sk.find(f"#{sk.raw_order[head]}") == head
+    assert sk.find(f"#{head}") == head == 8
     assert sk.find(head) == head
     for c in sk.children(sk.parents[head]):
         assert sk.parents[c] == sk.parents[head]
+
+
+def test_file_order_is_the_public_order(fox: marey.Scene) -> None:
+    """Joint j is glTF node j everywhere (names, parents, rest pose, skins, tracks, "#N", every
+    array's joint axis), checked against Fox.glb's JSON read here and three.js's world matrices
+    by node index. Fox's depth-first order differs from its node order (node 18 is runtime joint
+    17), so a runtime-order leak shows."""
+    doc = gltf_json(FOX)
+    nodes = doc["nodes"]
+    sk = fox.skeleton
+    assert sk.num_joints == len(nodes)
+    assert sk.names == [n.get("name", "") for n in nodes]
+    parents = [-1] * len(nodes)
+    for i, n in enumerate(nodes):
+        for c in n.get("children", []):
+            parents[c] = i
+    assert sk.parents.tolist() == parents
+    assert sk.roots == [i for i, p in enumerate(parents) if p < 0]
+    assert sk.children(18) == sorted(nodes[18].get("children", []))
+    assert sk.find("#18") == 18 and sk.find(nodes[18]["name"]) == 18 == sk.find(18)
+    t, q, s = sk.rest_pose
+    for i, n in enumerate(nodes):
+        np.testing.assert_allclose(t[i], n.get("translation", [0, 0, 0]), atol=1e-6)
+        np.testing.assert_allclose(s[i], n.get("scale", [1, 1, 1]), atol=1e-6)
+        want = np.array(n.get("rotation", [0, 0, 0, 1]), dtype=float)
+        assert min(np.abs(q[i] - want).max(), np.abs(q[i] + want).max()) < 1e-6, i
+    assert fox.skins[0].joints.tolist() == doc["skins"][0]["joints"]
+
+    walk_doc = next(a for a in doc["animations"] if a["name"] == "Walk")
+    walk = fox.clips["Walk"]
+    for channel in ("translation", "rotation", "scale"):
+        targets = sorted({c["target"]["node"] for c in walk_doc["channels"] if c["target"]["path"] == channel})
+        assert walk.animated_joints(channel) == targets, channel
+    ch = next(c for c in walk_doc["channels"] if c["target"] == {"node": 18, "path": "rotation"})
+    keys = doc["accessors"][walk_doc["samplers"][ch["sampler"]]["input"]]["count"]
+    track = walk.track(18, "rotation")
+    assert track is not None and track.times.shape == (keys,)
+    np.testing.assert_allclose(walk.sample(track.times).rotations[:, 18], track.values, atol=1e-12)
+
+    # World matrices by node index from three.js (float32: 2e-4 relative).
+    answers = json.loads(need(THREE_WORLD).read_text())
+    case = next(c for c in answers["cases"] if c["file"].endswith("via-bevy/Fox.glb") and c["clip"] == "Walk")
+    times = np.array(case["times"])
+    want = np.array(case["world"]).reshape(len(times), len(nodes), 4, 4).transpose(0, 1, 3, 2)
+    scale = float(np.abs(want[..., :3, 3]).max())
+    world = sk.world_matrices(walk, times)
+    np.testing.assert_allclose(world, want, rtol=0, atol=2e-4 * scale)
+    pos = sk.world_positions(walk, times)
+    np.testing.assert_allclose(pos[:, 18], want[:, 18, :3, 3], rtol=0, atol=2e-4 * scale)
+    # The same order in and out of the pose path and of skinning.
+    pose = walk.sample(times)
+    np.testing.assert_allclose(sk.world_matrices(pose), world, rtol=0, atol=1e-9 * scale)
+    skin = fox.skins[0]
+    np.testing.assert_allclose(
+        skin.skinning_matrices(world), world[:, skin.joints] @ skin.inverse_bind_matrices, rtol=0, atol=1e-9 * scale
+    )
+
+
+def test_repeated_names_pick_the_skin_joint(robot: marey.Scene) -> None:
+    """robot.glb gives joints and the mesh nodes they move the same names (Foot.L: joint #0, mesh
+    node #45): a name is the skin joint, as on the command line; "#N" any node."""
+    doc = gltf_json(ROBOT)
+    sk = robot.skeleton
+    joints = set(doc["skins"][0]["joints"])
+    for name, joint, mesh in [("Foot.L", 0, 45), ("Head", 1, 49), ("Shoulder.L", 16, 54), ("Torso", 31, 56)]:
+        assert sk.names[joint] == sk.names[mesh] == name
+        assert joint in joints and mesh not in joints and "mesh" in doc["nodes"][mesh]
+        assert sk.find(name) == joint, name
+        assert sk.find(f"#{mesh}") == mesh
+    # The chain that failed with "does not descend" when Shoulder.L was the mesh node.
+    res = marey.solve_ik(sk, ("Shoulder.L", "Palm2.L"), sk.world_positions(sk.rest_pose)[sk.find("Palm2.L")])
+    assert res.joints[0] == 16 and bool(res.reached)
+    # With no skin joint among them, the name is refused with its candidates.
+    twins = marey.skeleton_from_parents([-1, 0, 0], np.zeros((3, 3)), names=["root", "twin", "twin"])
+    with pytest.raises(ValueError, match=r'ambiguous name "twin", candidates #1 and #2'):
+        twins.find("twin")
+    with pytest.raises(ValueError, match="ambiguous"):
+        marey.solve_ik(twins, ("root", "twin"), [0.0, 0.0, 0.0])
 
 
 def test_robot_scene(robot: marey.Scene) -> None:

@@ -4,8 +4,8 @@
 //!
 //! Converts only. A batch crosses as flat, C-contiguous float64 rows: F targets (positions
 //! `(F, 3)` and/or rotations `(F, 4)` `(x, y, z, w)`), local poses of P = 1 or F frames (rows
-//! `p * J + j`, as in `scene.rs`), root matrices of 1 or F frames (`(R, 16)` row-major). Every
-//! solve writes the chain's new local rotations to rows `f * n + k` of `out_rotations` and its
+//! `p * J + j`, joints in file order, as in `scene.rs`), root matrices of 1 or F frames (`(R,
+//! 16)` row-major); chain roots and tips are file indices too. Every solve writes the chain's new local rotations to rows `f * n + k` of `out_rotations` and its
 //! `reached`, `error`, `rotation_error` and `iterations` to row `f` of the result arrays. The
 //! batch runs with the GIL released, in parallel over targets with rayon (one
 //! [`Workspace`] per thread; `threads` picks a pool of that many threads, 0 rayon's global one).
@@ -25,6 +25,7 @@ use pyo3::exceptions::PyValueError;
 use pyo3::prelude::*;
 
 use crate::convert::{rows, rows_mut, to_py_err, IntoPy};
+use crate::order::runtime_index;
 use crate::scene::{mat_from_rows, ClipCore, SkeletonCore};
 
 /// Local pose rows: translations, rotations, scales.
@@ -78,7 +79,7 @@ fn limit_of(i: usize, (kind, v, seq): &LimitSpec) -> PyResult<JointLimit> {
         .map_err(|e| PyValueError::new_err(format!("limits[{i}]: {e}")))
 }
 
-/// The chain from `root` to `tip` (runtime indices) with its limits and references.
+/// The chain from `root` to `tip` (file indices) with its limits and references.
 fn chain_of(
     sk: &Skeleton,
     root: usize,
@@ -86,6 +87,8 @@ fn chain_of(
     limits: &[LimitSpec],
     references: Option<&[[f64; 4]]>,
 ) -> PyResult<Chain> {
+    let root = runtime_index(sk, root, "root")?;
+    let tip = runtime_index(sk, tip, "tip")?;
     let mut chain = Chain::new(sk, root, tip).py()?;
     if !limits.is_empty() {
         let limits: Vec<JointLimit> = limits
@@ -130,9 +133,9 @@ struct Batch<'a> {
     weights: (f64, f64),
     positions: Option<&'a [[f64; 3]]>,
     rotations: Option<&'a [[f64; 4]]>,
-    /// One pose for all (converted once) ...
+    /// One pose for all (converted once, runtime order) ...
     shared_pose: Option<Vec<Transform>>,
-    /// ... or one per target.
+    /// ... or one per target (file order).
     poses: PoseRows<'a>,
     roots: Vec<Mat4>,
 }
@@ -153,14 +156,13 @@ impl Batch<'_> {
             Some(p) => p,
             None => {
                 let (t, r, s) = self.poses;
-                let rows = f * j..(f + 1) * j;
+                let (t, r, s) = (&t[f * j..][..j], &r[f * j..][..j], &s[f * j..][..j]);
                 pose.clear();
                 pose.extend(
-                    t[rows.clone()]
+                    self.sk
+                        .raw_order()
                         .iter()
-                        .zip(&r[rows.clone()])
-                        .zip(&s[rows])
-                        .map(|((t, r), s)| to_transform(t, r, s)),
+                        .map(|&k| to_transform(&t[k], &r[k], &s[k])),
                 );
                 pose
             }
@@ -386,10 +388,9 @@ fn ik_solve(
         positions: p,
         rotations: q,
         shared_pose: (t.len() == j).then(|| {
-            t.iter()
-                .zip(r)
-                .zip(s)
-                .map(|((t, r), s)| to_transform(t, r, s))
+            sk.raw_order()
+                .iter()
+                .map(|&k| to_transform(&t[k], &r[k], &s[k]))
                 .collect()
         }),
         poses: (t, r, s),

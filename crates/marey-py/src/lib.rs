@@ -12,6 +12,7 @@ mod curves;
 mod interp;
 // inverse kinematics
 mod ik;
+mod order;
 mod rotation;
 mod scene;
 mod skin;

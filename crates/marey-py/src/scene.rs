@@ -3,8 +3,9 @@
 //! (`python/marey/_scene.py`).
 //!
 //! Three opaque classes hold the engine's runtime data: `SkeletonCore`, `ClipCore`, `SkinCore`.
-//! Poses cross as flat, C-contiguous float64 rows in runtime (depth-first) joint order,
-//! frame-major (`row = frame * J + joint`): translations `(N, 3)`, rotations `(N, 4)` `(x, y, z,
+//! Joints cross in the file's order, the one public order (`order.rs`: the engine's runtime
+//! order stays inside; every row written or read is permuted per joint, at no cost). Poses cross
+//! as flat, C-contiguous float64 rows, frame-major (`row = frame * J + joint`): translations `(N, 3)`, rotations `(N, 4)` `(x, y, z,
 //! w)`, scales `(N, 3)`; 4 x 4 matrices as `(N, 16)` rows in numpy's row-major layout
 //! (`m[4 * row + col]`, column vectors, translation in the last column). Outputs are preallocated
 //! by the Python layer; batch work (sampling, forward kinematics) runs with the GIL released, in
@@ -29,6 +30,7 @@ use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyValu
 use pyo3::prelude::*;
 
 use crate::convert::{rows, rows_mut, IntoPy};
+use crate::order::{file_index, find_err, permutation, runtime_index, to_file_order};
 
 /// Maps a marey-io error to `OSError` (I/O) or `ValueError` (content), keeping its message.
 pub(crate) fn io_err(e: marey_io::Error) -> PyErr {
@@ -96,31 +98,60 @@ fn flat16(v: impl ExactSizeIterator<Item = Mat4>) -> Vec<f64> {
     out
 }
 
-/// Writes poses into the three output row sets.
-fn write_pose(poses: &[Transform], t: &mut [[f64; 3]], r: &mut [[f64; 4]], s: &mut [[f64; 3]]) {
-    for (((p, t), r), s) in poses.iter().zip(t).zip(r).zip(s) {
-        *t = p.translation.to_array();
-        *r = p.rotation.to_array();
-        *s = p.scale.to_array();
+/// Writes runtime-ordered poses of whole frames into the three output row sets, in file order
+/// (`raw`: the skeleton's raw order).
+fn write_pose(
+    poses: &[Transform],
+    raw: &[usize],
+    t: &mut [[f64; 3]],
+    r: &mut [[f64; 4]],
+    s: &mut [[f64; 3]],
+) {
+    let j = raw.len().max(1);
+    for (((poses, t), r), s) in poses
+        .chunks(j)
+        .zip(t.chunks_mut(j))
+        .zip(r.chunks_mut(j))
+        .zip(s.chunks_mut(j))
+    {
+        for (p, &k) in poses.iter().zip(raw) {
+            t[k] = p.translation.to_array();
+            r[k] = p.rotation.to_array();
+            s[k] = p.scale.to_array();
+        }
     }
 }
 
-/// Matrices to row-major rows (`out[i] = mat_to_rows(&models[i])`). With AVX where the CPU has
-/// it: four 4-wide rows per matrix from half-column loads and four interleaves, instead of
+/// Matrices to row-major rows in file order (`out[raw[i]] = mat_to_rows(&models[i])`, `raw`
+/// `None` for the identity). With AVX where the CPU has it: four 4-wide rows per matrix from half-column loads and four interleaves, instead of
 /// sixteen single-number copies, and, with `stream`, stored past the caches (non-temporal) when
 /// `out` is 32-byte aligned: a batch's matrices (13 MB for 01_01.bvh) are more than the caches
 /// hold, and ordinary stores first read every line they write from memory. Moves only: the same
 /// numbers either way. Streamed stores are weakly ordered: the caller ends with [`fence`].
 #[inline(always)]
-fn matrices_to_rows(models: &[Mat4], out: &mut [[f64; 16]], stream: bool) {
+fn matrices_to_rows(models: &[Mat4], raw: Option<&[usize]>, out: &mut [[f64; 16]], stream: bool) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
         // SAFETY: the CPU has AVX, checked just above.
-        return unsafe { matrices_to_rows_avx(models, out, stream) };
+        return unsafe {
+            match raw {
+                Some(raw) => matrices_to_rows_avx(models, |i| raw[i], out, stream),
+                None => matrices_to_rows_avx(models, |i| i, out, stream),
+            }
+        };
     }
     let _ = stream;
-    for (o, m) in out.iter_mut().zip(models) {
-        *o = mat_to_rows(m);
+    match raw {
+        Some(raw) => {
+            for (m, &k) in models.iter().zip(raw) {
+                out[k] = mat_to_rows(m);
+            }
+        }
+        None => {
+            for (o, m) in out.iter_mut().zip(models) {
+                *o = mat_to_rows(m);
+            }
+        }
     }
 }
 
@@ -139,7 +170,13 @@ fn fence() {
 /// The CPU must support AVX.
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
-unsafe fn matrices_to_rows_avx(models: &[Mat4], out: &mut [[f64; 16]], stream: bool) {
+#[inline]
+unsafe fn matrices_to_rows_avx(
+    models: &[Mat4],
+    row: impl Fn(usize) -> usize,
+    out: &mut [[f64; 16]],
+    stream: bool,
+) {
     use std::arch::x86_64::{
         __m256d, _mm256_loadu2_m128d, _mm256_storeu_pd, _mm256_stream_pd, _mm256_unpackhi_pd,
         _mm256_unpacklo_pd,
@@ -156,8 +193,9 @@ unsafe fn matrices_to_rows_avx(models: &[Mat4], out: &mut [[f64; 16]], stream: b
             _mm256_storeu_pd(p, v)
         }
     };
-    for (o, m) in out.iter_mut().zip(models) {
+    for (i, m) in models.iter().enumerate().take(out.len()) {
         // Column c is c[4 c..4 c + 4]; row r of the result is o[4 r..4 r + 4].
+        let o = &mut out[row(i)];
         let c: &[f64; 16] = m.as_ref();
         let (c, o) = (c.as_ptr(), o.as_mut_ptr());
         // SAFETY: every offset read is below 16 of `c`'s 16 numbers, and every 4-number store
@@ -175,20 +213,31 @@ unsafe fn matrices_to_rows_avx(models: &[Mat4], out: &mut [[f64; 16]], stream: b
     }
 }
 
-/// Writes model matrices (row-major) and/or their translation columns.
+/// Writes one frame's model matrices (row-major) and/or their translation columns, in file
+/// order (`raw`: the skeleton's raw order, `None` for the identity).
 #[inline(always)]
 fn write_models(
     models: &[Mat4],
+    raw: Option<&[usize]>,
     matrices: Option<&mut [[f64; 16]]>,
     positions: Option<&mut [[f64; 3]]>,
     stream: bool,
 ) {
     if let Some(out) = matrices {
-        matrices_to_rows(models, out, stream);
+        matrices_to_rows(models, raw, out, stream);
     }
     if let Some(out) = positions {
-        for (o, m) in out.iter_mut().zip(models) {
-            *o = m.w_axis.truncate().to_array();
+        match raw {
+            Some(raw) => {
+                for (m, &k) in models.iter().zip(raw) {
+                    out[k] = m.w_axis.truncate().to_array();
+                }
+            }
+            None => {
+                for (o, m) in out.iter_mut().zip(models) {
+                    *o = m.w_axis.truncate().to_array();
+                }
+            }
         }
     }
 }
@@ -196,16 +245,16 @@ fn write_models(
 /// About this many joint-frames per block of [`by_frames`] (the unit of parallel work).
 const BLOCK: usize = 2048;
 
-/// Runs `frame(state, f, models)` for each of `frames` frames of `joints` joints, which fills
-/// `models` with frame `f`'s model matrices; they are then written at once, while in cache, to
-/// the frame's rows of `matrices` and/or `positions`. Frames go in blocks of about [`BLOCK`]
+/// Runs `frame(state, f, models)` for each of `frames` frames of the joints of `sk`, which fills
+/// `models` with frame `f`'s model matrices (runtime order); they are then written at once,
+/// while in cache, to the frame's rows of `matrices` and/or `positions`, in file order. Frames go in blocks of about [`BLOCK`]
 /// joint-frames, in parallel over blocks, each block in order with its own `init()` state (a
 /// sampling cursor, say). Doing a frame from its input to its output rows before the next,
 /// rather than a block's poses, then its matrices, then its rows, overlaps the memory traffic
 /// with the arithmetic.
 fn by_frames<S, I, F>(
     frames: usize,
-    joints: usize,
+    sk: &Skeleton,
     matrices: Option<&mut [[f64; 16]]>,
     positions: Option<&mut [[f64; 3]]>,
     init: I,
@@ -216,6 +265,7 @@ where
     F: Fn(&mut S, usize, &mut [Mat4]) -> marey::Result<()> + Sync,
 {
     use rayon::prelude::*;
+    let (joints, raw) = (sk.num_joints(), permutation(sk));
     if frames == 0 || joints == 0 {
         return Ok(());
     }
@@ -248,6 +298,7 @@ where
                         let rows = k * joints..(k + 1) * joints;
                         write_models(
                             models,
+                            raw,
                             m.as_deref_mut().map(|m| &mut m[rows.clone()]),
                             p.as_deref_mut().map(|p| &mut p[rows]),
                             stream,
@@ -310,16 +361,26 @@ fn interpolation_name(i: Interpolation) -> &'static str {
     }
 }
 
-/// The runtime skeleton: joints in depth-first order, every parent before its children.
+/// The engine's skeleton (runtime order inside, file order outside), with what joint names
+/// need: which joints are skin joints, and the file it came from (for messages).
 #[pyclass(module = "marey._marey", frozen)]
 pub struct SkeletonCore {
     pub(crate) inner: Skeleton,
+    /// `skin_joints[j]`: runtime joint `j` is a joint of one of the file's skins.
+    skin_joints: Vec<bool>,
+    /// The file read, if any.
+    file: Option<String>,
 }
 
 impl SkeletonCore {
-    /// Wraps an engine skeleton (for the other binding files).
+    /// Wraps an engine skeleton built in code: no skins, no file (for the other binding files).
     pub(crate) fn new(inner: Skeleton) -> SkeletonCore {
-        SkeletonCore { inner }
+        let skin_joints = vec![false; inner.num_joints()];
+        SkeletonCore {
+            inner,
+            skin_joints,
+            file: None,
+        }
     }
 
     /// The engine skeleton.
@@ -367,41 +428,24 @@ impl SkeletonCore {
         self.inner.num_joints()
     }
 
-    /// Joint names, runtime order.
+    /// Joint names, file order.
     #[getter]
     fn names(&self) -> Vec<String> {
-        self.inner.names().to_vec()
+        to_file_order(&self.inner, self.inner.names())
     }
 
-    /// Parent of every joint (runtime indices), -1 for roots.
+    /// Parent of every joint (file indices), -1 for roots.
     #[getter]
     fn parents<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        PyArray1::from_vec(
-            py,
-            self.inner.parents().iter().map(|&p| i64::from(p)).collect(),
-        )
+        let sk = &self.inner;
+        let parents: Vec<i64> = (0..sk.num_joints())
+            .map(|j| sk.parent(j).map_or(-1, |p| file_index(sk, p)))
+            .collect();
+        PyArray1::from_vec(py, to_file_order(sk, &parents))
     }
 
-    /// The raw (file) index of every runtime joint: glTF node index, BVH joint order.
-    #[getter]
-    fn raw_order<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        PyArray1::from_vec(
-            py,
-            self.inner.raw_order().iter().map(|&r| r as i64).collect(),
-        )
-    }
-
-    /// One past the last joint of the subtree of every joint.
-    #[getter]
-    fn subtree_end<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        let n = self.inner.num_joints();
-        PyArray1::from_vec(
-            py,
-            (0..n).map(|j| self.inner.subtree_end(j) as i64).collect(),
-        )
-    }
-
-    /// Rest pose as flat arrays: translations (3J), rotations (4J, xyzw), scales (3J).
+    /// Rest pose as flat arrays, file order: translations (3J), rotations (4J, xyzw), scales
+    /// (3J).
     #[allow(clippy::type_complexity)]
     fn rest_pose<'py>(
         &self,
@@ -411,7 +455,7 @@ impl SkeletonCore {
         Bound<'py, PyArray1<f64>>,
         Bound<'py, PyArray1<f64>>,
     ) {
-        let rest = self.inner.rest_pose();
+        let rest = to_file_order(&self.inner, self.inner.rest_pose());
         (
             PyArray1::from_vec(py, flat3(rest.iter().map(|p| p.translation))),
             PyArray1::from_vec(py, flat4(rest.iter().map(|p| p.rotation))),
@@ -419,18 +463,18 @@ impl SkeletonCore {
         )
     }
 
-    /// The runtime index of the first joint with this name, or None.
-    fn find(&self, name: &str) -> Option<usize> {
-        self.inner.find(name)
+    /// The file index of the joint given by name or as `#N`, by marey-io's rule (a name that
+    /// several nodes share picks the one skin joint among them). `IndexError` for `#N` out of
+    /// range, `KeyError` for a name no node has, `ValueError` for an ambiguous one.
+    fn find(&self, name: &str) -> PyResult<usize> {
+        marey_io::scene::find_joint(&self.inner, &self.skin_joints, name)
+            .map(|j| self.inner.raw_index(j))
+            .map_err(|e| find_err(self.file.as_deref(), &e))
     }
 
-    /// The runtime index of raw joint `raw`, or None out of range.
-    fn joint_of_raw(&self, raw: usize) -> Option<usize> {
-        self.inner.from_raw_index(raw)
-    }
-
-    /// Model matrices and/or positions of F frames of local poses (rows `f * J + j`), each frame
-    /// under `roots[f]` (or `roots[0]`), row-major `(N, 16)` matrices; GIL released.
+    /// Model matrices and/or positions of F frames of local poses (rows `f * J + j`, file
+    /// order), each frame under `roots[f]` (or `roots[0]`), row-major `(N, 16)` matrices, file
+    /// order; GIL released.
     #[pyo3(signature = (translations, rotations, scales, roots, out_matrices=None, out_positions=None))]
     #[allow(clippy::too_many_arguments)]
     fn world(
@@ -465,25 +509,30 @@ impl SkeletonCore {
             op.as_ref().map(|o| o.len()),
         )?;
         let sk = &self.inner;
-        let j = sk.num_joints();
+        let (j, raw) = (sk.num_joints(), permutation(sk));
         py.detach(|| {
             let roots: Vec<Mat4> = roots.iter().map(mat_from_rows).collect();
             by_frames(
                 frames,
-                j,
+                sk,
                 om,
                 op,
                 || (),
                 #[inline(always)]
                 |_, f, models| {
-                    // Straight from the numpy rows.
+                    // Straight from the numpy rows: runtime joint `i` from file row `raw[i]`
+                    // (one build for each case, the identity without the lookup).
                     let (t, r, s) = (&t[f * j..][..j], &r[f * j..][..j], &s[f * j..][..j]);
-                    let local = |i: usize| Transform {
-                        translation: Vec3::from_array(t[i]),
-                        rotation: Quat::from_array(r[i]),
-                        scale: Vec3::from_array(s[i]),
+                    let at = |k: usize| Transform {
+                        translation: Vec3::from_array(t[k]),
+                        rotation: Quat::from_array(r[k]),
+                        scale: Vec3::from_array(s[k]),
                     };
-                    local_to_model_with(sk, local, root_of(&roots, f), models)
+                    let root = root_of(&roots, f);
+                    match raw {
+                        Some(raw) => local_to_model_with(sk, |i| at(raw[i]), root, models),
+                        None => local_to_model_with(sk, at, root, models),
+                    }
                 },
             )
         })
@@ -578,27 +627,39 @@ impl ClipCore {
         self.inner.morph_tracks().len()
     }
 
-    /// The runtime joints with a track on `channel` ("translation", "rotation", "scale").
-    fn animated(&self, channel: &str) -> PyResult<Vec<usize>> {
-        let c = &self.inner;
-        let n = c.num_joints();
-        Ok(match channel {
-            "translation" => (0..n).filter(|&j| c.translation(j).is_some()).collect(),
-            "rotation" => (0..n).filter(|&j| c.rotation(j).is_some()).collect(),
-            "scale" => (0..n).filter(|&j| c.scale(j).is_some()).collect(),
-            _ => return Err(channel_err(channel)),
-        })
+    /// The joints of `skeleton` (file indices, ascending) with a track on `channel`
+    /// ("translation", "rotation", "scale").
+    fn animated(&self, skeleton: &SkeletonCore, channel: &str) -> PyResult<Vec<usize>> {
+        let (c, sk) = (&self.inner, &skeleton.inner);
+        check_clip(c, sk)?;
+        if !["translation", "rotation", "scale"].contains(&channel) {
+            return Err(channel_err(channel));
+        }
+        let has = |j| match channel {
+            "translation" => c.translation(j).is_some(),
+            "rotation" => c.rotation(j).is_some(),
+            _ => c.scale(j).is_some(),
+        };
+        let mut joints: Vec<usize> = (0..c.num_joints())
+            .filter(|&j| has(j))
+            .map(|j| sk.raw_index(j))
+            .collect();
+        joints.sort_unstable();
+        Ok(joints)
     }
 
-    /// The track of runtime joint `joint` on `channel`: (interpolation, times (K,), values flat:
-    /// 3 or 4 per value, 3 values per key for CUBICSPLINE), or None.
+    /// The track of joint `joint` (file index) of `skeleton` on `channel`: (interpolation,
+    /// times (K,), values flat: 3 or 4 per value, 3 values per key for CUBICSPLINE), or None.
     fn track<'py>(
         &self,
         py: Python<'py>,
+        skeleton: &SkeletonCore,
         joint: usize,
         channel: &str,
     ) -> PyResult<Option<TrackParts<'py>>> {
         let c = &self.inner;
+        check_clip(c, &skeleton.inner)?;
+        let joint = runtime_index(&skeleton.inner, joint, "joint")?;
         let v3 = |v: &[Vec3]| flat3(v.iter().copied());
         let v4 = |v: &[Quat]| flat4(v.iter().copied());
         Ok(match channel {
@@ -609,7 +670,8 @@ impl ClipCore {
         })
     }
 
-    /// Local poses at `times` (F,) into rows `f * J + j` of the outputs; GIL released.
+    /// Local poses at `times` (F,) into rows `f * J + j` (file order) of the outputs; GIL
+    /// released.
     fn sample(
         &self,
         py: Python<'_>,
@@ -631,6 +693,7 @@ impl ClipCore {
         rows_of("out_scales", os.len(), n)?;
         let clip = &self.inner;
         let j = sk.num_joints().max(1);
+        let raw = sk.raw_order();
         py.detach(|| {
             use rayon::prelude::*;
             check_times(ts)?;
@@ -642,15 +705,15 @@ impl ClipCore {
                 .try_for_each_init(Vec::new, |poses, (((ts, ot), or), os)| {
                     poses.resize(ts.len() * sk.num_joints(), Transform::IDENTITY);
                     sample_block(clip, ts, sk.rest_pose(), poses)?;
-                    write_pose(poses, ot, or, os);
+                    write_pose(poses, raw, ot, or, os);
                     Ok(())
                 })
         })
         .py()
     }
 
-    /// Model matrices and/or positions at `times` (F,): sampling then forward kinematics, each
-    /// frame under `roots[f]` (or `roots[0]`); GIL released.
+    /// Model matrices and/or positions at `times` (F,), file order: sampling then forward
+    /// kinematics, each frame under `roots[f]` (or `roots[0]`); GIL released.
     #[pyo3(signature = (skeleton, times, roots, out_matrices=None, out_positions=None))]
     fn world(
         &self,
@@ -690,7 +753,7 @@ impl ClipCore {
             let roots: Vec<Mat4> = roots.iter().map(mat_from_rows).collect();
             by_frames(
                 ts.len(),
-                j,
+                sk,
                 om,
                 op,
                 || (SamplingCursor::new(clip), vec![Transform::IDENTITY; j]),
@@ -712,10 +775,24 @@ fn channel_err(channel: &str) -> PyErr {
     ))
 }
 
-/// A skin: joints (runtime indices) and inverse bind matrices.
+/// A skin: joints and inverse bind matrices.
 #[pyclass(module = "marey._marey", frozen)]
 pub struct SkinCore {
     inner: Skin,
+    /// The file index of each skin joint.
+    file_joints: Vec<i64>,
+}
+
+impl SkinCore {
+    /// Wraps an engine skin over `skeleton`.
+    fn new(inner: Skin, skeleton: &Skeleton) -> SkinCore {
+        let file_joints = inner
+            .joints()
+            .iter()
+            .map(|&j| file_index(skeleton, j))
+            .collect();
+        SkinCore { inner, file_joints }
+    }
 }
 
 #[pymethods]
@@ -726,10 +803,10 @@ impl SkinCore {
         self.inner.name()
     }
 
-    /// Runtime joint index of each skin joint.
+    /// File index of each skin joint.
     #[getter]
     fn joints<'py>(&self, py: Python<'py>) -> Bound<'py, PyArray1<i64>> {
-        PyArray1::from_vec(py, self.inner.joints().iter().map(|&j| j as i64).collect())
+        PyArray1::from_vec(py, self.file_joints.clone())
     }
 
     /// Inverse bind matrices, flat row-major (16 K).
@@ -745,18 +822,25 @@ impl SkinCore {
         PyArray1::from_vec(py, flat16(self.inner.bind_pose().into_iter()))
     }
 
-    /// Skinning matrices of F frames: `models` (F J, 16) row-major model matrices of all joints,
-    /// `out` (F K, 16); GIL released.
+    /// Skinning matrices of F frames: `models` (F J, 16) row-major model matrices of all joints
+    /// of `skeleton` (file order), `out` (F K, 16); GIL released.
     fn skinning_matrices(
         &self,
         py: Python<'_>,
+        skeleton: &SkeletonCore,
         models: PyReadonlyArray2<'_, f64>,
-        joints: usize,
         mut out: PyReadwriteArray2<'_, f64>,
     ) -> PyResult<()> {
         let m = rows::<16>(&models, "world")?;
         let o = rows_mut::<16>(&mut out, "out")?;
         let k = self.inner.joints().len();
+        let (joints, raw) = (skeleton.inner.num_joints(), skeleton.inner.raw_order());
+        if let Some(&j) = self.inner.joints().iter().find(|&&j| j >= joints) {
+            return Err(PyValueError::new_err(format!(
+                "the skin {:?} uses joint {j}, the skeleton has {joints} joints",
+                self.inner.name()
+            )));
+        }
         if joints == 0 || !m.len().is_multiple_of(joints) {
             return Err(PyValueError::new_err(format!(
                 "Expected `world` to hold frames x {joints} matrices, got {}.",
@@ -770,8 +854,8 @@ impl SkinCore {
             let mut models = vec![Mat4::IDENTITY; joints];
             let mut sk = vec![Mat4::IDENTITY; k];
             for (mf, of) in m.chunks(joints).zip(o.chunks_mut(k.max(1))) {
-                for (d, s) in models.iter_mut().zip(mf) {
-                    *d = mat_from_rows(s);
+                for (d, &r) in models.iter_mut().zip(raw) {
+                    *d = mat_from_rows(&mf[r]);
                 }
                 skin.skinning_matrices(&models, &mut sk)?;
                 for (d, s) in of.iter_mut().zip(&sk) {
@@ -838,10 +922,19 @@ fn load_file(py: Python<'_>, path: std::path::PathBuf, position_mode: &str) -> P
         Source::Gltf => ("gltf", None),
         Source::Bvh { frame_time } => ("bvh", Some(frame_time)),
     };
+    let skin_joints = marey_io::scene::skin_joint_mask(&skeleton, &skins);
+    let skins = skins
+        .into_iter()
+        .map(|inner| SkinCore::new(inner, &skeleton))
+        .collect();
     Ok((
-        SkeletonCore { inner: skeleton },
+        SkeletonCore {
+            inner: skeleton,
+            skin_joints,
+            file: Some(path.display().to_string()),
+        },
         clips.into_iter().map(|inner| ClipCore { inner }).collect(),
-        skins.into_iter().map(|inner| SkinCore { inner }).collect(),
+        skins,
         warnings,
         kind,
         frame_time,

@@ -203,7 +203,7 @@ impl SurfaceCore {
         .py()
     }
 
-    /// As `deform_times` for F local poses (rows `f * J + j`: translations (F J, 3), rotations
+    /// As `deform_times` for F local poses (rows `f * J + j`, file order: translations (F J, 3), rotations
     /// (F J, 4), scales (F J, 3)) and morph weights (F, K) or None (defaults).
     #[pyo3(signature = (skeleton, translations, rotations, scales, morph_weights, method_name, out_positions, out_normals=None))]
     #[allow(clippy::too_many_arguments)]
@@ -244,15 +244,23 @@ impl SurfaceCore {
         };
         let sk = &skeleton.inner;
         let s = &self.surface;
+        let (j, raw) = (sk.num_joints(), sk.raw_order());
+        if !tr.len().is_multiple_of(j) {
+            return Err(PyValueError::new_err(format!(
+                "Expected a multiple of {j} (frames x joints) pose rows, got {}.",
+                tr.len()
+            )));
+        }
         py.detach(|| {
-            let poses: Vec<Transform> = tr
-                .iter()
-                .zip(ro)
-                .zip(sc)
-                .map(|((t, r), s)| Transform {
-                    translation: Vec3::from_array(*t),
-                    rotation: Quat::from_array(*r),
-                    scale: Vec3::from_array(*s),
+            // File rows to runtime order: runtime joint `i` of frame `f` is row `f J + raw[i]`.
+            let poses: Vec<Transform> = (0..tr.len())
+                .map(|n| {
+                    let k = n - n % j + raw[n % j];
+                    Transform {
+                        translation: Vec3::from_array(tr[k]),
+                        rotation: Quat::from_array(ro[k]),
+                        scale: Vec3::from_array(sc[k]),
+                    }
                 })
                 .collect();
             let mut p = vec![Vec3::ZERO; op.len()];
