@@ -491,6 +491,8 @@ where
     }));
     let status = run_args(args);
     std::panic::set_hook(previous);
+    // A binary's stdout is flushed as it exits; a caller such as Python outlives this call.
+    let _ = std::io::Write::flush(&mut std::io::stdout());
     status
 }
 

@@ -7,6 +7,7 @@
 
 use pyo3::prelude::*;
 
+mod cli;
 mod convert;
 mod curves;
 mod interp;
@@ -26,5 +27,6 @@ fn _marey(m: &Bound<'_, PyModule>) -> PyResult<()> {
     scene::register(m)?;
     skin::register(m)?;
     ik::register(m)?;
+    cli::register(m)?;
     Ok(())
 }
