@@ -26,7 +26,7 @@ Examples
 >>> walk = scene.clips["Walk"]                          # doctest: +SKIP
 >>> pose = walk.sample(np.linspace(0, walk.duration, 30))  # doctest: +SKIP
 >>> pose.rotations.shape                                # doctest: +SKIP
-(30, 24, 4)
+(30, 26, 4)
 >>> scene.skeleton.world_positions(walk, [0.5])[0, scene.skeleton.find("b_Head_05")]  # doctest: +SKIP
 array([-0.24434..., 53.12471..., 39.43320...])
 """
