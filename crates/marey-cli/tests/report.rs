@@ -158,3 +158,39 @@ fn time_is_optional_without_clips() {
         fails(&["skin", f], &["Fox.glb", "--time T is required"]);
     }
 }
+
+/// A bake whose target is out of reach on some frames still writes the file, reports it, and
+/// exits with status 2 saying on how many frames the target was missed.
+#[test]
+fn ik_bake_exits_2_when_frames_miss_the_target() {
+    let Some(fox) = data(FOX) else { return };
+    let f = fox.to_str().unwrap();
+    let dir = tmpdir("report-bake-missed");
+    let out = dir.join("missed.glb");
+    let o = out.to_str().unwrap();
+    let (code, stdout, err) = run(&[
+        "ik",
+        f,
+        "--chain",
+        "b_LeftLeg01_015",
+        "b_LeftFoot01_017",
+        "--target",
+        "0",
+        "10",
+        "0",
+        "--clip",
+        "Walk",
+        "--bake",
+        o,
+    ]);
+    assert_eq!(code, Some(2), "{err:?}");
+    assert!(stdout.is_empty(), "{stdout}");
+    assert_eq!(err.len(), 2, "{err:?}");
+    assert!(err[0].starts_with(&format!("marey: wrote {o}: 26 joints, 18 frames")));
+    assert_eq!(
+        err[1],
+        format!("marey: {f}: --bake: target not reached on 18 of 18 frames (exit status 2)")
+    );
+    assert!(out.exists());
+    let _ = std::fs::remove_dir_all(&dir);
+}
