@@ -239,7 +239,7 @@ pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
                 "--solver two-bone needs a chain of 3 joints (start, mid, end), --chain {} {} has {}",
                 args.chain[0],
                 args.chain[1],
-                chain.len()
+                count(chain.len(), "joint")
             ),
         ));
     }
@@ -299,11 +299,11 @@ pub fn run(args: &IkArgs<'_>, out: &mut impl Write) -> Result<()> {
         Some(Format::Table) => {
             writeln!(
                 out,
-                "{}: chain {} .. {} ({} joints solved), target {} {} {}, clip {}, t = {} s",
+                "{}: chain {} .. {} ({} solved), target {} {} {}, clip {}, t = {} s",
                 path.display(),
                 args.chain[0],
                 args.chain[1],
-                chain.len(),
+                count(chain.len(), "joint"),
                 target.x,
                 target.y,
                 target.z,

@@ -422,6 +422,12 @@ fn user_errors_exit_1_with_one_line() {
             "3 joints",
         ),
         (
+            &[
+                "--chain", "#20", "#20", "--target", "0", "0", "0", "--solver", "two-bone",
+            ],
+            "--chain #20 #20 has 1 joint",
+        ),
+        (
             &["--chain", "#18", "#20", "--target", "0", "nan", "0"],
             "--target",
         ),
