@@ -2,8 +2,9 @@
 //! the order given to `skeleton_from_parents`), the order the command line's `#N` uses too. The
 //! engine keeps its runtime (depth-first) order inside; the bindings convert at the seam, with
 //! runtime joint `i` being file joint `raw[i]` (`Skeleton::raw_order`, a permutation). Batch code
-//! permutes the row it reads or writes per joint (`row = frame * J + raw[i]`), which costs
-//! nothing beside the work; small arrays go through [`to_file_order`].
+//! reads file rows at `frame * J + raw[i]` ([`permutation`]) and writes file row `k` from runtime
+//! joint `src[k]` ([`sources`]), in row order, gathering from a frame's values while they are
+//! in cache: nothing beside the work; small arrays go through [`to_file_order`].
 //!
 //! For joint names marey-io's rule applies (`marey_io::scene::find_joint`): `#N` is node N, a
 //! name that several nodes share picks the one skin joint among them, else it is refused with
@@ -55,10 +56,22 @@ pub(crate) fn find_err(file: Option<&str>, e: &FindJointError) -> PyErr {
     }
 }
 
-/// The skeleton's raw order, or `None` where it is the identity (a BVH file, or any file that
-/// lists its nodes depth-first): the batch loops then index their rows directly, without the
-/// per-joint lookup.
+/// The skeleton's raw order (runtime joint `i` is file joint `raw[i]`), or `None` where it is
+/// the identity (a BVH file, or any file that lists its nodes depth-first): the batch loops
+/// then index their rows directly, without the per-joint lookup. For reading file-ordered rows.
 pub(crate) fn permutation(sk: &Skeleton) -> Option<&[usize]> {
     let raw = sk.raw_order();
     (!raw.iter().enumerate().all(|(i, &r)| i == r)).then_some(raw)
+}
+
+/// The inverse: file row `k` holds runtime joint `src[k]`; `None` for the identity. For
+/// writing file-ordered rows one after the other (in order, so that streamed stores fill whole
+/// cache lines), gathering from a frame's runtime-ordered values, which are in cache.
+pub(crate) fn sources(sk: &Skeleton) -> Option<Vec<usize>> {
+    let raw = permutation(sk)?;
+    let mut src = vec![0; raw.len()];
+    for (i, &k) in raw.iter().enumerate() {
+        src[k] = i;
+    }
+    Some(src)
 }

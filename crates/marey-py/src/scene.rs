@@ -30,7 +30,7 @@ use pyo3::exceptions::{PyFileNotFoundError, PyOSError, PyPermissionError, PyValu
 use pyo3::prelude::*;
 
 use crate::convert::{rows, rows_mut, IntoPy};
-use crate::order::{file_index, find_err, permutation, runtime_index, to_file_order};
+use crate::order::{file_index, find_err, permutation, runtime_index, sources, to_file_order};
 
 /// Maps a marey-io error to `OSError` (I/O) or `ValueError` (content), keeping its message.
 pub(crate) fn io_err(e: marey_io::Error) -> PyErr {
@@ -98,60 +98,58 @@ fn flat16(v: impl ExactSizeIterator<Item = Mat4>) -> Vec<f64> {
     out
 }
 
-/// Writes runtime-ordered poses of whole frames into the three output row sets, in file order
-/// (`raw`: the skeleton's raw order).
+/// Writes runtime-ordered poses of whole frames of `j` joints into the three output row sets,
+/// in file order (`src`: [`sources`], `None` for the identity).
 fn write_pose(
     poses: &[Transform],
-    raw: &[usize],
+    j: usize,
+    src: Option<&[usize]>,
     t: &mut [[f64; 3]],
     r: &mut [[f64; 4]],
     s: &mut [[f64; 3]],
 ) {
-    let j = raw.len().max(1);
+    let write = |p: &Transform, t: &mut [f64; 3], r: &mut [f64; 4], s: &mut [f64; 3]| {
+        *t = p.translation.to_array();
+        *r = p.rotation.to_array();
+        *s = p.scale.to_array();
+    };
+    let j = j.max(1);
     for (((poses, t), r), s) in poses
         .chunks(j)
         .zip(t.chunks_mut(j))
         .zip(r.chunks_mut(j))
         .zip(s.chunks_mut(j))
     {
-        for (p, &k) in poses.iter().zip(raw) {
-            t[k] = p.translation.to_array();
-            r[k] = p.rotation.to_array();
-            s[k] = p.scale.to_array();
+        let rows = t.iter_mut().zip(r).zip(s).enumerate();
+        match src {
+            Some(src) => rows.for_each(|(k, ((t, r), s))| write(&poses[src[k]], t, r, s)),
+            None => rows.for_each(|(k, ((t, r), s))| write(&poses[k], t, r, s)),
         }
     }
 }
 
-/// Matrices to row-major rows in file order (`out[raw[i]] = mat_to_rows(&models[i])`, `raw`
-/// `None` for the identity). With AVX where the CPU has it: four 4-wide rows per matrix from half-column loads and four interleaves, instead of
-/// sixteen single-number copies, and, with `stream`, stored past the caches (non-temporal) when
-/// `out` is 32-byte aligned: a batch's matrices (13 MB for 01_01.bvh) are more than the caches
-/// hold, and ordinary stores first read every line they write from memory. Moves only: the same
+/// Matrices to row-major rows in file order (`out[k] = mat_to_rows(&models[src[k]])`, `src`
+/// `None` for the identity; rows written in order). With AVX where the CPU has it: four 4-wide
+/// rows per matrix from half-column loads and four interleaves, instead of sixteen single-number
+/// copies, and, with `stream`, stored past the caches (non-temporal) when `out` is 32-byte
+/// aligned: a batch's matrices (13 MB for 01_01.bvh) are more than the caches hold, and ordinary
+/// stores first read every line they write from memory. Moves only: the same
 /// numbers either way. Streamed stores are weakly ordered: the caller ends with [`fence`].
 #[inline(always)]
-fn matrices_to_rows(models: &[Mat4], raw: Option<&[usize]>, out: &mut [[f64; 16]], stream: bool) {
+fn matrices_to_rows(models: &[Mat4], src: Option<&[usize]>, out: &mut [[f64; 16]], stream: bool) {
     #[cfg(target_arch = "x86_64")]
     if std::arch::is_x86_feature_detected!("avx") {
         // SAFETY: the CPU has AVX, checked just above.
         return unsafe {
-            match raw {
-                Some(raw) => matrices_to_rows_avx(models, |i| raw[i], out, stream),
-                None => matrices_to_rows_avx(models, |i| i, out, stream),
+            match src {
+                Some(src) => matrices_to_rows_avx(|k| &models[src[k]], out, stream),
+                None => matrices_to_rows_avx(|k| &models[k], out, stream),
             }
         };
     }
     let _ = stream;
-    match raw {
-        Some(raw) => {
-            for (m, &k) in models.iter().zip(raw) {
-                out[k] = mat_to_rows(m);
-            }
-        }
-        None => {
-            for (o, m) in out.iter_mut().zip(models) {
-                *o = mat_to_rows(m);
-            }
-        }
+    for (k, o) in out.iter_mut().enumerate() {
+        *o = mat_to_rows(&models[src.map_or(k, |s| s[k])]);
     }
 }
 
@@ -171,9 +169,8 @@ fn fence() {
 #[cfg(target_arch = "x86_64")]
 #[target_feature(enable = "avx")]
 #[inline]
-unsafe fn matrices_to_rows_avx(
-    models: &[Mat4],
-    row: impl Fn(usize) -> usize,
+unsafe fn matrices_to_rows_avx<'a>(
+    model: impl Fn(usize) -> &'a Mat4,
     out: &mut [[f64; 16]],
     stream: bool,
 ) {
@@ -193,9 +190,9 @@ unsafe fn matrices_to_rows_avx(
             _mm256_storeu_pd(p, v)
         }
     };
-    for (i, m) in models.iter().enumerate().take(out.len()) {
+    for (row, o) in out.iter_mut().enumerate() {
         // Column c is c[4 c..4 c + 4]; row r of the result is o[4 r..4 r + 4].
-        let o = &mut out[row(i)];
+        let m = model(row);
         let c: &[f64; 16] = m.as_ref();
         let (c, o) = (c.as_ptr(), o.as_mut_ptr());
         // SAFETY: every offset read is below 16 of `c`'s 16 numbers, and every 4-number store
@@ -214,23 +211,23 @@ unsafe fn matrices_to_rows_avx(
 }
 
 /// Writes one frame's model matrices (row-major) and/or their translation columns, in file
-/// order (`raw`: the skeleton's raw order, `None` for the identity).
+/// order (`src`: [`sources`], `None` for the identity).
 #[inline(always)]
 fn write_models(
     models: &[Mat4],
-    raw: Option<&[usize]>,
+    src: Option<&[usize]>,
     matrices: Option<&mut [[f64; 16]]>,
     positions: Option<&mut [[f64; 3]]>,
     stream: bool,
 ) {
     if let Some(out) = matrices {
-        matrices_to_rows(models, raw, out, stream);
+        matrices_to_rows(models, src, out, stream);
     }
     if let Some(out) = positions {
-        match raw {
-            Some(raw) => {
-                for (m, &k) in models.iter().zip(raw) {
-                    out[k] = m.w_axis.truncate().to_array();
+        match src {
+            Some(src) => {
+                for (o, &i) in out.iter_mut().zip(src) {
+                    *o = models[i].w_axis.truncate().to_array();
                 }
             }
             None => {
@@ -265,7 +262,8 @@ where
     F: Fn(&mut S, usize, &mut [Mat4]) -> marey::Result<()> + Sync,
 {
     use rayon::prelude::*;
-    let (joints, raw) = (sk.num_joints(), permutation(sk));
+    let (joints, src) = (sk.num_joints(), sources(sk));
+    let src = src.as_deref();
     if frames == 0 || joints == 0 {
         return Ok(());
     }
@@ -298,7 +296,7 @@ where
                         let rows = k * joints..(k + 1) * joints;
                         write_models(
                             models,
-                            raw,
+                            src,
                             m.as_deref_mut().map(|m| &mut m[rows.clone()]),
                             p.as_deref_mut().map(|p| &mut p[rows]),
                             stream,
@@ -693,7 +691,8 @@ impl ClipCore {
         rows_of("out_scales", os.len(), n)?;
         let clip = &self.inner;
         let j = sk.num_joints().max(1);
-        let raw = sk.raw_order();
+        let src = sources(sk);
+        let src = src.as_deref();
         py.detach(|| {
             use rayon::prelude::*;
             check_times(ts)?;
@@ -705,7 +704,7 @@ impl ClipCore {
                 .try_for_each_init(Vec::new, |poses, (((ts, ot), or), os)| {
                     poses.resize(ts.len() * sk.num_joints(), Transform::IDENTITY);
                     sample_block(clip, ts, sk.rest_pose(), poses)?;
-                    write_pose(poses, raw, ot, or, os);
+                    write_pose(poses, sk.num_joints(), src, ot, or, os);
                     Ok(())
                 })
         })
