@@ -131,9 +131,9 @@ fn write_pose(
 /// Matrices to row-major rows in file order (`out[k] = mat_to_rows(&models[src[k]])`, `src`
 /// `None` for the identity; rows written in order). With AVX where the CPU has it: four 4-wide
 /// rows per matrix from half-column loads and four interleaves, instead of sixteen single-number
-/// copies, and, with `stream`, stored past the caches (non-temporal) when
-/// `out` is 32-byte aligned: a batch's matrices (13 MB for 01_01.bvh) are more than the caches
-/// hold, and ordinary stores first read every line they write from memory. Moves only: the same
+/// copies, and, with `stream`, stored past the caches (non-temporal) when `out` is 32-byte
+/// aligned: a batch's matrices (13 MB for 01_01.bvh) are more than the caches hold, and ordinary
+/// stores first read every line they write from memory. Moves only: the same
 /// numbers either way. Streamed stores are weakly ordered: the caller ends with [`fence`].
 #[inline(always)]
 fn matrices_to_rows(models: &[Mat4], src: Option<&[usize]>, out: &mut [[f64; 16]], stream: bool) {
@@ -190,9 +190,9 @@ unsafe fn matrices_to_rows_avx<'a>(
             _mm256_storeu_pd(p, v)
         }
     };
-    for (k, o) in out.iter_mut().enumerate() {
+    for (row, o) in out.iter_mut().enumerate() {
         // Column c is c[4 c..4 c + 4]; row r of the result is o[4 r..4 r + 4].
-        let m = model(k);
+        let m = model(row);
         let c: &[f64; 16] = m.as_ref();
         let (c, o) = (c.as_ptr(), o.as_mut_ptr());
         // SAFETY: every offset read is below 16 of `c`'s 16 numbers, and every 4-number store
