@@ -15,6 +15,8 @@
 //! - `marey ik FILE --chain ROOT TIP --target X Y Z [--clip C --time T] [--solver S]
 //!   [--format json|table] [--bake OUT]`: a chain solved by inverse kinematics, printed as
 //!   `sample` prints a pose (plus `reached`, `error`, `iterations`), or baked over the clip.
+//! - `marey plot`: a joint's curves, the interpolation methods, or gimbal lock, as .svg or .png
+//!   (and `--data` CSV); see [`plot`].
 //!
 //! Nodes are listed by their index in the file (glTF node index; BVH joint order with End Sites
 //! as joints named `<parent>_end`). Wherever a command takes a joint it accepts a name or `#N`
@@ -35,6 +37,7 @@ mod fk;
 mod ik;
 mod inspect;
 pub mod npz;
+pub mod plot;
 mod sample;
 mod skin;
 
@@ -174,6 +177,9 @@ enum Command {
         #[arg(long, value_name = "OUT")]
         bake: Option<PathBuf>,
     },
+    /// Plot a joint's curves over a clip (keys and tangents marked), lerp/nlerp/slerp/squad
+    /// compared (--compare), or Euler angles through gimbal lock (--gimbal), as .svg or .png.
+    Plot(plot::PlotArgs),
 }
 
 /// A time in seconds as marey prints it everywhere (CSV, tables, notes, errors): the shortest
@@ -469,6 +475,7 @@ fn run(command: Command) -> anyhow::Result<()> {
             },
             &mut out,
         ),
+        Command::Plot(args) => plot::run(&args),
     }
 }
 

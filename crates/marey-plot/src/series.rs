@@ -10,6 +10,7 @@
 //! [`local_to_model`].
 //!
 //! - `position`: the local translation (or, in world space, the world matrix's translation).
+//! - `scale`: the local scale (or the world matrix's scale).
 //! - `rotation`: the local rotation quaternion `(x, y, z, w)` as the sampler gives it (or the
 //!   rotation of the world matrix).
 //! - `euler`: that rotation's Euler angles in a sequence ([`quat_to_euler`]), made continuous
@@ -19,8 +20,8 @@
 //! - `angular-velocity`: the same difference of the rotation, `ω = Log(q(t + h) q(t - h)⁻¹) /
 //!   2h` (the short way), in the parent's frame (local) or the world frame (world), rad/s.
 //!
-//! Keys (local space, position and rotation and euler) are marked at the key times of the
-//! joint's translation or rotation track. For a CUBICSPLINE track the stored tangents `a_k`
+//! Keys (local space: position, rotation, scale, euler) are marked at the key times of the
+//! joint's translation, rotation or scale track. For a CUBICSPLINE track the stored tangents `a_k`
 //! (in) and `b_k` (out), in units per second, are drawn as the cubic's Bézier handles: from
 //! `(t_k, v_k)` to `(t_k + Δ/3, v_k + b_k Δ/3)` with `Δ` the next key interval, and to
 //! `(t_k - Δ'/3, v_k - a_k Δ'/3)` with `Δ'` the previous one (for rotations these are the
@@ -45,6 +46,8 @@ pub enum What {
     Position,
     /// Rotation quaternion `(x, y, z, w)`.
     Rotation,
+    /// Scale factors (local space; the world matrix's scale in world space).
+    Scale,
     /// Continuous Euler angles in this sequence, radians.
     Euler(EulerSequence),
     /// Velocity of the translation, file units per second.
@@ -54,13 +57,14 @@ pub enum What {
 }
 
 impl What {
-    /// Parses `position`, `rotation`, `euler`, `velocity` or `angular-velocity` (`euler` in
+    /// Parses `position`, `rotation`, `scale`, `euler`, `velocity` or `angular-velocity` (`euler` in
     /// `seq`); `None` for another name.
     #[must_use]
     pub fn parse(name: &str, seq: EulerSequence) -> Option<What> {
         Some(match name {
             "position" => What::Position,
             "rotation" => What::Rotation,
+            "scale" => What::Scale,
             "euler" => What::Euler(seq),
             "velocity" => What::Velocity,
             "angular-velocity" => What::AngularVelocity,
@@ -81,6 +85,7 @@ impl What {
         match self {
             What::Position => "position (file units)",
             What::Rotation => "rotation quaternion",
+            What::Scale => "scale factor",
             What::Euler(_) => "Euler angle (rad)",
             What::Velocity => "velocity (file units/s)",
             What::AngularVelocity => "angular velocity (rad/s)",
@@ -91,6 +96,7 @@ impl What {
         match self {
             What::Position => "position",
             What::Rotation => "rotation",
+            What::Scale => "scale",
             What::Euler(_) => "Euler angles",
             What::Velocity => "velocity",
             What::AngularVelocity => "angular velocity",
@@ -115,7 +121,7 @@ pub enum Space {
     World,
 }
 
-/// The pose of one joint at one time, in one space.
+/// The translation, rotation and scale of one joint at one time, in one space.
 fn joint_pose(
     skeleton: &Skeleton,
     clip: &Clip,
@@ -124,20 +130,21 @@ fn joint_pose(
     space: Space,
     local: &mut [Transform],
     world: &mut [Mat4],
-) -> Result<(Vec3, Quat), Error> {
+) -> Result<(Vec3, Quat, Vec3), Error> {
     clip.sample(t, skeleton.rest_pose(), local)?;
+    let l = &local[joint];
     match space {
-        Space::Local => Ok((local[joint].translation, local[joint].rotation)),
+        Space::Local => Ok((l.translation, l.rotation, l.scale)),
         Space::World => {
             local_to_model(skeleton, local, Mat4::IDENTITY, world)?;
-            let (_, r, p) = world[joint].to_scale_rotation_translation();
-            Ok((p, r))
+            let (s, r, p) = world[joint].to_scale_rotation_translation();
+            Ok((p, r, s))
         }
     }
 }
 
 /// The times a clip is plotted at: `i / fps` from 0 to its duration, the duration, and every
-/// key time of `joints`' translation and rotation tracks in `[0, duration]`, sorted, without
+/// key time of `joints`' translation, rotation and scale tracks in `[0, duration]`, sorted, without
 /// repeats.
 #[must_use]
 pub fn sample_times(clip: &Clip, joints: &[usize], fps: f64) -> Vec<f64> {
@@ -154,6 +161,7 @@ pub fn sample_times(clip: &Clip, joints: &[usize], fps: f64) -> Vec<f64> {
             .map(Track::times)
             .into_iter()
             .chain(clip.rotation(j).map(Track::times))
+            .chain(clip.scale(j).map(Track::times))
             .flatten();
         times.extend(keys.copied().filter(|&t| (0.0..=end).contains(&t)));
     }
@@ -215,6 +223,10 @@ pub fn joint_chart(
                 .iter()
                 .map(|&t| Ok(pose(t)?.1.to_array().to_vec()))
                 .collect::<Result<_, Error>>()?,
+            What::Scale => xs
+                .iter()
+                .map(|&t| Ok(pose(t)?.2.to_array().to_vec()))
+                .collect::<Result<_, Error>>()?,
             What::Euler(seq) => {
                 let mut e: Vec<[f64; 3]> = xs
                     .iter()
@@ -253,6 +265,10 @@ pub fn joint_chart(
                 _ if !keyed => (Vec::new(), Vec::new()),
                 What::Position => clip
                     .translation(j)
+                    .map(|tr| keys_and_tangents(tr, &xs, &ys, |v| v.to_array()[c]))
+                    .unwrap_or_default(),
+                What::Scale => clip
+                    .scale(j)
                     .map(|tr| keys_and_tangents(tr, &xs, &ys, |v| v.to_array()[c]))
                     .unwrap_or_default(),
                 What::Rotation => clip
