@@ -521,12 +521,13 @@ pub fn compare_chart(
     })
 }
 
-/// The middle angle's sweep of [`gimbal_chart`], degrees: 60° either side of the lock (90° for
-/// Tait-Bryan sequences, 0° for proper Euler ones).
+/// The middle angle's sweep of [`gimbal_chart`], degrees: 60° either side of a lock (90° for
+/// Tait-Bryan sequences, 180° for proper Euler ones), starting inside [`quat_to_euler`]'s range
+/// so that the continuous angles follow the sweep.
 #[must_use]
 pub fn gimbal_sweep(seq: EulerSequence) -> (f64, f64) {
     if seq.is_proper() {
-        (-60.0, 60.0)
+        (120.0, 240.0)
     } else {
         (30.0, 150.0)
     }
