@@ -46,8 +46,8 @@ pub const DEFAULT_FPS: f64 = 240.0;
 /// Samples over `u` of [`slerp_svg`] (and the CLI's default).
 pub const DEFAULT_SAMPLES: usize = 200;
 
-/// The curves of `joints` (runtime indices) of `skeleton` over `clip` as SVG: `what` in local
-/// space, sampled at [`DEFAULT_FPS`], with keys and CUBICSPLINE tangents (the demo's
+/// The curves of `joints` (runtime indices) of `skeleton` over `clip` as SVG: `what` in `space`,
+/// sampled at [`DEFAULT_FPS`], with keys and CUBICSPLINE tangents in local space (the demo's
 /// `curves.svg` of the hip and feet).
 ///
 /// # Errors
@@ -57,8 +57,9 @@ pub fn curves_svg(
     clip: &Clip,
     joints: &[usize],
     what: What,
+    space: Space,
 ) -> Result<String, marey::Error> {
-    let chart = joint_chart(skeleton, clip, joints, what, Space::Local, DEFAULT_FPS)?;
+    let chart = joint_chart(skeleton, clip, joints, what, space, DEFAULT_FPS)?;
     Ok(svg::to_svg(&chart))
 }
 
