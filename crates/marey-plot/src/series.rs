@@ -145,7 +145,7 @@ fn joint_pose(
 
 /// The times a clip is plotted at: `i / fps` from 0 to its duration, the duration, and every
 /// key time of `joints`' translation, rotation and scale tracks in `[0, duration]`, sorted, without
-/// repeats.
+/// repeats; a regular time within 1 µs of a key time is replaced by the key time.
 #[must_use]
 pub fn sample_times(clip: &Clip, joints: &[usize], fps: f64) -> Vec<f64> {
     let end = clip.duration().max(0.0);
@@ -155,16 +155,29 @@ pub fn sample_times(clip: &Clip, joints: &[usize], fps: f64) -> Vec<f64> {
         .filter(|&t| t == 0.0 || (end - t) * fps > 1e-3)
         .collect();
     times.push(end);
+    let mut keys: Vec<f64> = Vec::new();
     for &j in joints {
-        let keys = clip
+        let k = clip
             .translation(j)
             .map(Track::times)
             .into_iter()
             .chain(clip.rotation(j).map(Track::times))
             .chain(clip.scale(j).map(Track::times))
             .flatten();
-        times.extend(keys.copied().filter(|&t| (0.0..=end).contains(&t)));
+        keys.extend(k.copied().filter(|&t| (0.0..=end).contains(&t)));
     }
+    keys.sort_by(f64::total_cmp);
+    keys.dedup();
+    // A regular time within a microsecond of a key (glTF key times are float32: 1/24 s is
+    // 0.0416666679) gives way to the key, so that no two samples are a rounding error apart.
+    let near_key = |t: f64| {
+        let i = keys.partition_point(|&k| k < t);
+        [i.wrapping_sub(1), i]
+            .iter()
+            .any(|&i| keys.get(i).is_some_and(|&k| (k - t).abs() <= 1e-6))
+    };
+    times.retain(|&t| !near_key(t));
+    times.extend(keys);
     times.sort_by(f64::total_cmp);
     times.dedup();
     times

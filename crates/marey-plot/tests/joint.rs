@@ -207,3 +207,25 @@ fn the_demo_pictures() {
     assert!(marey_plot::slerp_svg(&[[0.0; 4], [0.0, 0.0, 0.0, 1.0]]).is_err());
     assert!(marey_plot::curves_svg(&skeleton, &clip, &[7], What::Position, Space::Local).is_err());
 }
+
+#[test]
+fn a_key_a_rounding_error_off_the_grid_replaces_the_grid_time() {
+    let (skeleton, _) = rig();
+    // float32's 1/24 s, as glTF stores it.
+    let k = f64::from(1.0f32 / 24.0);
+    let raw = RawClip {
+        name: "f32".into(),
+        translations: vec![RawTrack {
+            joint: 0,
+            interpolation: Interpolation::Linear,
+            times: vec![0.0, k, 0.125],
+            values: vec![Vec3::ZERO, Vec3::X, Vec3::Y],
+        }],
+        ..RawClip::default()
+    };
+    let (clip, _) = Clip::from_raw(&raw, &skeleton).unwrap();
+    let times = sample_times(&clip, &[0], 240.0);
+    assert!(times.contains(&k));
+    assert!(!times.contains(&(10.0 / 240.0)), "{times:?}");
+    assert_eq!(times.len(), 31);
+}
