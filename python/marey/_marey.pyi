@@ -245,6 +245,7 @@ def save_file(
     rotation_order: str | None = None,
     positions: str = "animated",
     embed: bool = False,
+    overwrite: bool = False,
 ) -> list[str]: ...
 
 # --- skin.rs -------------------------------------------------------------------------------

@@ -609,11 +609,17 @@ def save(
     rotation_order: Optional[str] = None,
     positions: str = "animated",
     embed: bool = False,
+    overwrite: bool = False,
 ) -> list[str]:
     """Writes a scene (or parts of one) to ``path``: glTF 2.0 (``.gltf`` with a ``.bin`` beside
     it, or ``embed=True`` for a data URI; ``.glb``) or BVH (``.bvh``), chosen by the extension.
     Every file is written atomically. Returns the warnings (what the format could not hold, e.g.
-    scale in BVH).
+    meshes and scale in BVH).
+
+    A skeleton loaded from glTF remembers its file: glTF output is that document with the
+    animations replaced by ``clips``, so its meshes, materials, textures, skins, cameras and
+    extras are kept (a :class:`Clip` saved alone keeps the file's skins too). Writing over that
+    file needs ``overwrite=True``.
 
     Parameters
     ----------
@@ -630,6 +636,8 @@ def save(
         BVH rotation channels, an intrinsic sequence such as ``"ZXY"`` (the default).
     positions : {"animated", "roots", "all"}
         Which BVH joints get position channels.
+    overwrite : bool
+        Allow ``path`` to be the file the skeleton was read from (refused by default).
 
     Raises
     ------
@@ -689,5 +697,6 @@ def save(
             rotation_order,
             positions,
             bool(embed),
+            bool(overwrite),
         )
     )

@@ -368,6 +368,9 @@ pub struct SkeletonCore {
     skin_joints: Vec<bool>,
     /// The file read, if any.
     file: Option<String>,
+    /// The glTF document it was read from: what `save_file` writes back with new animations,
+    /// keeping the file's meshes, materials and extras.
+    document: Option<std::sync::Arc<marey_io::GltfDocument>>,
 }
 
 impl SkeletonCore {
@@ -378,6 +381,7 @@ impl SkeletonCore {
             inner,
             skin_joints,
             file: None,
+            document: None,
         }
     }
 
@@ -915,6 +919,7 @@ fn load_file(py: Python<'_>, path: std::path::PathBuf, position_mode: &str) -> P
         skins,
         warnings,
         source,
+        document,
         ..
     } = scene;
     let (kind, frame_time) = match source {
@@ -931,6 +936,7 @@ fn load_file(py: Python<'_>, path: std::path::PathBuf, position_mode: &str) -> P
             inner: skeleton,
             skin_joints,
             file: Some(path.display().to_string()),
+            document,
         },
         clips.into_iter().map(|inner| ClipCore { inner }).collect(),
         skins,
@@ -946,10 +952,13 @@ fn load_file(py: Python<'_>, path: std::path::PathBuf, position_mode: &str) -> P
 /// marey-io's `save`; returns its warnings. `clip` picks the clip written to BVH; `frame_time`
 /// resamples; `source_frame_time` is the BVH frame time of the source (the default sampling
 /// rate for BVH output); `rotation_order` and `positions` ("animated", "roots", "all") lay out
-/// BVH channels; `embed` puts a .gltf's binary data in a data URI. GIL released while writing.
+/// BVH channels; `embed` puts a .gltf's binary data in a data URI; a skeleton read from glTF
+/// brings its document, so that a glTF output keeps the file's meshes, materials and extras,
+/// and `overwrite` allows writing over that file. GIL released while writing.
 #[pyfunction]
 #[pyo3(signature = (path, skeleton, clips, skins, clip = 0, frame_time = None,
-    source_frame_time = None, rotation_order = None, positions = "animated", embed = false))]
+    source_frame_time = None, rotation_order = None, positions = "animated", embed = false,
+    overwrite = false))]
 #[allow(clippy::too_many_arguments)]
 fn save_file(
     py: Python<'_>,
@@ -963,6 +972,7 @@ fn save_file(
     rotation_order: Option<String>,
     positions: &str,
     embed: bool,
+    overwrite: bool,
 ) -> PyResult<Vec<String>> {
     let positions = match positions {
         "animated" => PositionChannels::Animated,
@@ -1007,7 +1017,7 @@ fn save_file(
             Some(frame_time) => Source::Bvh { frame_time },
             None => Source::Gltf,
         },
-        document: None,
+        document: skeleton.document.clone(),
     };
     let options = SaveOptions {
         clip,
@@ -1017,7 +1027,7 @@ fn save_file(
             positions,
         },
         gltf: GltfWriteOptions { embed },
-        overwrite_source: false,
+        overwrite_source: overwrite,
     };
     py.detach(|| marey_io::save(&path, &scene, &options))
         .map_err(io_err)

@@ -141,7 +141,8 @@ fn set_rest(node: &mut Map<String, Value>, rest: &Transform) {
     }
 }
 
-/// Why `root` is not the document of this skeleton and these skins, if it is not.
+/// Why `root` is not the document of this skeleton and these skins, if it is not (no skins at
+/// all is taken as the file's).
 fn mismatch(root: &Value, skeleton: &Skeleton, skins: &[Skin]) -> Option<String> {
     let nodes = root["nodes"].as_array().map_or(&[][..], Vec::as_slice);
     if nodes.len() != skeleton.num_joints() {
@@ -170,6 +171,10 @@ fn mismatch(root: &Value, skeleton: &Skeleton, skins: &[Skin]) -> Option<String>
         }
     }
     let file_skins = root["skins"].as_array().map_or(&[][..], Vec::as_slice);
+    if skins.is_empty() {
+        // No skins given (a clip saved with its skeleton alone): the file's are kept.
+        return None;
+    }
     if file_skins.len() != skins.len() {
         return Some(format!(
             "{} skins, the file has {}",
