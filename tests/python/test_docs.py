@@ -56,7 +56,9 @@ def test_readme_python_snippets_run(folder: pathlib.Path) -> None:
 def test_readme_marey_commands_run(folder: pathlib.Path) -> None:
     bindir = pathlib.Path(sys.executable).parent
     exe = str(bindir / "marey")
-    lines = [line for block in blocks("sh") for line in block.splitlines() if line.startswith("marey ")]
+    # A command continued with a trailing backslash is one command, as a shell reads it.
+    joined = [block.replace("\\\n", " ") for block in blocks("sh")]
+    lines = [line for block in joined for line in block.splitlines() if line.startswith("marey ")]
     assert len(lines) >= 10
     for line in lines:
         args = shlex.split(line, comments=True)
