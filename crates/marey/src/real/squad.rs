@@ -7,7 +7,10 @@
 //! ```
 //!
 //! where `a_i` (leaving key `i`) and `b_{i+1}` (arriving at key `i + 1`) are inner control
-//! points. Write `Log` for the rotation vector of a quaternion and `L_i = Log(q_i⁻¹ q_{i+1})` (the
+//! points. The outer `slerp(q_i, q_{i+1}, h)` takes the short way; the inner one (from `a_i` to
+//! `b_{i+1}`) and the blend between the two curves go the way their quaternions point, without
+//! flipping to the short arc (Shoemake's "slerp without inversion"): the two curves can be more
+//! than 180° apart mid-interval, and a short-arc blend would jump there. Write `Log` for the rotation vector of a quaternion and `L_i = Log(q_i⁻¹ q_{i+1})` (the
 //! short way). At `h = 0` the body-frame velocity of `squad` per unit of `h` is
 //! `L_i + 2 Log(q_i⁻¹ a_i)`, at `h = 1` it is `L_i - 2 Log(q_{i+1}⁻¹ b_{i+1})`. Picking one
 //! angular rate `ω_i` (rad/s, body frame of `q_i`) at each key and solving for the control points
@@ -33,7 +36,9 @@
 //! The value is continuous and the angular velocity continuous at keys (C1); the acceleration
 //! jumps there (use [`RotationSpline`](super::spline::RotationSpline) for C2).
 
-use super::interp::{body_turn, clamp_time, unit_keys, Cursor, Extrapolate, Frame, KeyTimes, Path};
+use super::interp::{
+    axis_angle_of, body_turn, clamp_time, unit_keys, Cursor, Extrapolate, Frame, KeyTimes, Path,
+};
 use super::prelude::*;
 use super::spline::{a_matrix, jr_apply};
 
@@ -68,11 +73,6 @@ pub struct Squad {
 
 fn exp_v(v: Vec3) -> Quat {
     Quat::from_scaled_axis(v)
-}
-
-fn log_short(d: Quat) -> Vec3 {
-    let (axis, angle, _) = body_turn(Quat::IDENTITY, d, Path::Shortest);
-    axis * angle
 }
 
 /// The largest angle between a key and its control point (rad).
@@ -144,7 +144,12 @@ impl Squad {
                     start: q[i],
                     lp: l[i],
                     a,
-                    lq: log_short(a.conjugate() * b),
+                    // From a to b itself, not the short way to ±b: Q(1) must be b, on the
+                    // side of P(1) = q_{i+1}, for the inner slerp below to end where it should.
+                    lq: {
+                        let (axis, angle) = axis_angle_of(a.conjugate() * b);
+                        axis * angle
+                    },
                 }
             })
             .collect();
@@ -163,8 +168,11 @@ impl Squad {
         let h = (t - seg.t0) * seg.inv_dt;
         let p = seg.start * exp_v(seg.lp * h);
         let qq = seg.a * exp_v(seg.lq * h);
+        // The inner slerp goes the way D = P⁻¹ Q points, without flipping to the short arc
+        // (Shoemake's "slerp no invert"): P and Q move continuously in h, and once they are
+        // more than 180° apart a short-arc slerp would jump to the other side.
         let d = p.conjugate() * qq;
-        let (axis, angle, _) = body_turn(Quat::IDENTITY, d, Path::Shortest);
+        let (axis, angle) = axis_angle_of(d);
         let y = axis * angle;
         let g = 2.0 * h * (1.0 - h);
         let e = exp_v(y * g);
@@ -231,6 +239,11 @@ impl Squad {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn log_short(d: Quat) -> Vec3 {
+        let (axis, angle, _) = body_turn(Quat::IDENTITY, d, Path::Shortest);
+        axis * angle
+    }
 
     fn f64_only() -> bool {
         Real::EPSILON < 1e-10
@@ -303,6 +316,30 @@ mod tests {
                 (wl - wr).length() < 1e-6 * (1.0 + wl.length()),
                 "at {k}: {wl} {wr}"
             );
+        }
+    }
+
+    /// Large turns between keys (162°, and 180° to the last key) put the outer and inner curves
+    /// more than 180° apart mid-interval: the curve must not jump there.
+    #[test]
+    fn no_jump_when_the_inner_curves_are_far_apart() {
+        let t = [0.0, 0.5, 1.0];
+        for last in [[0.0, 0.0, 0.98, 0.2], [0.0, 0.0, 1.0, 0.0]] {
+            let q = [[0.0, 0.0, 0.0, 1.0], [0.6, 0.0, 0.0, 0.8], last];
+            let s = Squad::new(&t, &q).unwrap();
+            let n = 2000;
+            let mut prev = sample(&s, 0.0).0;
+            for k in 1..=n {
+                let (r, w) = sample(&s, k as Real / n as Real);
+                // Neighbouring samples a 2000th apart: a step no larger than the rate allows.
+                let step = dist(prev, r);
+                assert!(
+                    step < 2.0 * (w.length() + 1.0) / n as Real,
+                    "last {last:?}: jump of {step} rad at {}",
+                    k as Real / n as Real
+                );
+                prev = r;
+            }
         }
     }
 
