@@ -4,7 +4,7 @@ use std::path::Path;
 
 use anyhow::Result;
 
-use crate::{check_extension, frame_time, io_error, load, pick_clip, user_error};
+use crate::{check_extension, count, frame_time, io_error, load, pick_clip, user_error};
 
 /// Runs `marey convert`: reads `input`, writes `output` (format by extension, atomically),
 /// resampled every `1 / fps` seconds when asked; warnings go to stderr. Writing over the input
@@ -37,14 +37,27 @@ pub fn run(
     for w in &warnings {
         eprintln!("marey: warning: {}", w.replace('\n', " "));
     }
-    if ext == "bvh" && scene.clips.len() > 1 {
-        eprintln!(
-            "marey: note: {}: BVH holds one clip; wrote clip {clip} {:?} of {}",
+    if ext == "bvh" {
+        crate::report_scene_written(output, &scene, Some(clip), fps);
+    } else {
+        // glTF holds every clip, and the file's meshes and skins.
+        let mut line = format!(
+            "marey: wrote {}: {}, {}",
             output.display(),
-            scene.clips[clip].name(),
-            scene.clips.len()
+            count(scene.skeleton.num_joints(), "joint"),
+            count(scene.clips.len(), "clip")
         );
+        if !scene.meshes.is_empty() {
+            line += &format!(
+                ", {}, {}",
+                count(scene.meshes.len(), "mesh"),
+                count(scene.skins.len(), "skin")
+            );
+        }
+        if let Some(f) = fps {
+            line += &format!(", resampled at {f} fps");
+        }
+        eprintln!("{line}");
     }
-    crate::report_scene_written(output, &scene, Some(clip), fps);
     Ok(())
 }

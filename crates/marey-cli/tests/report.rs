@@ -57,13 +57,23 @@ fn written_files_are_reported_in_one_line() {
     reports(
         &["convert", f, g],
         g,
-        &[
-            "26 joints",
-            "frames",
-            "3.41666674",
-            "(clip \"Survey\", 1 of 3)",
-        ],
+        &["26 joints, 3 clips, 1 mesh, 1 skin"],
     );
+    // BVH holds one clip: the one written is named, after the warning of what BVH drops.
+    let bvh = dir.join("fox.bvh");
+    let v = bvh.to_str().unwrap();
+    let (code, _, err) = run(&["convert", f, v]);
+    assert_eq!(code, Some(0));
+    assert_eq!(err.len(), 2, "{err:?}");
+    assert!(err[0].contains("1 mesh and 1 skin not written"), "{err:?}");
+    for w in [
+        "26 joints",
+        "frames",
+        "3.41666674",
+        "(clip \"Survey\", 1 of 3)",
+    ] {
+        assert!(err[1].contains(w), "{w:?} not in {:?}", err[1]);
+    }
     let obj = dir.join("fox.obj");
     let o = obj.to_str().unwrap();
     reports(

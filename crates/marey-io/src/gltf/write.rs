@@ -251,6 +251,9 @@ pub(super) fn animations(
         let mut samplers = Vec::new();
         let mut channels = Vec::new();
         let what = format!("clip {ci} ({:?})", clip.name());
+        // Channels with the same key times share one input accessor, as exporters write them
+        // (Fox: one per clip instead of 21).
+        let mut inputs: std::collections::HashMap<Vec<u32>, usize> = Default::default();
         let mut add = |b: &mut Builder,
                        times: &[f64],
                        values: Vec<f32>,
@@ -261,7 +264,10 @@ pub(super) fn animations(
                        target: &str|
          -> Result<()> {
             let t = times_f32(times, &what).map_err(|m| Error::unsupported(path, m))?;
-            let input = b.accessor(&t, "SCALAR", 1, true);
+            let bits: Vec<u32> = t.iter().map(|x| x.to_bits()).collect();
+            let input = *inputs
+                .entry(bits)
+                .or_insert_with(|| b.accessor(&t, "SCALAR", 1, true));
             let output = b.accessor(&values, ty, comps, false);
             samplers
                 .push(json!({"input": input, "output": output, "interpolation": interp_name(ip)}));
