@@ -15,6 +15,8 @@
 //! - `marey ik FILE --chain ROOT TIP --target X Y Z [--clip C --time T] [--solver S]
 //!   [--format json|table] [--bake OUT]`: a chain solved by inverse kinematics, printed as
 //!   `sample` prints a pose (plus `reached`, `error`, `iterations`), or baked over the clip.
+//! - `marey render FILE [--clip C] (--time T | --fps F [--from A] [--to B]) --out PATH`: frames
+//!   drawn by `marey_render` to a .png, an animated .gif or a folder of PNGs.
 //!
 //! Nodes are listed by their index in the file (glTF node index; BVH joint order with End Sites
 //! as joints named `<parent>_end`). Wherever a command takes a joint it accepts a name or `#N`
@@ -35,6 +37,7 @@ mod fk;
 mod ik;
 mod inspect;
 pub mod npz;
+mod render;
 mod sample;
 mod skin;
 
@@ -174,6 +177,9 @@ enum Command {
         #[arg(long, value_name = "OUT")]
         bake: Option<PathBuf>,
     },
+    /// Draw frames of a clip (mesh, skeleton, joints, trails, grid) to a .png, an animated .gif
+    /// or a folder of PNGs.
+    Render(render::RenderArgs),
 }
 
 /// A time in seconds as marey prints it everywhere (CSV, tables, notes, errors): the shortest
@@ -469,6 +475,7 @@ fn run(command: Command) -> anyhow::Result<()> {
             },
             &mut out,
         ),
+        Command::Render(args) => render::run(&args),
     }
 }
 
