@@ -175,18 +175,20 @@ fn times(scene: &marey_io::Scene, a: &RenderArgs, clip: Option<usize>) -> Result
         }
         c
     };
-    let from = clamp("--from", a.from.unwrap_or(0.0));
-    let to = clamp("--to", a.to.unwrap_or(end));
-    if to < from {
-        return Err(user_error(
-            path,
-            format!(
-                "--from {} is after --to {}: expected from <= to",
-                seconds(from),
-                seconds(to)
-            ),
-        ));
+    if let (Some(from), Some(to)) = (a.from, a.to) {
+        if to < from {
+            return Err(user_error(
+                path,
+                format!(
+                    "--from {} is after --to {}: expected from <= to",
+                    seconds(from),
+                    seconds(to)
+                ),
+            ));
+        }
     }
+    let from = clamp("--from", a.from.unwrap_or(0.0));
+    let to = clamp("--to", a.to.unwrap_or(end)).max(from);
     let rate = 1.0 / step;
     let frames = (to - from) * rate + 2.0;
     if frames > 100_000.0 {
