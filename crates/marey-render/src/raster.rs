@@ -97,22 +97,42 @@ impl Target {
         let s = [a.shade * inv, b.shade * inv, c.shade * inv];
         let mut row = e;
         for y in y0..=y1 {
-            let mut w = row;
-            let base = y * self.w;
-            for x in x0..=x1 {
-                if w[0] >= 0.0 && w[1] >= 0.0 && w[2] >= 0.0 {
-                    let i = base + x;
-                    let d = w[0] * z[0] + w[1] * z[1] + w[2] * z[2];
-                    if !depth_test || d > self.depth[i] {
-                        let k = (w[0] * s[0] + w[1] * s[1] + w[2] * s[2]).clamp(0.0, 255.0);
-                        self.color[i] = lut[k as usize];
-                        if depth_test {
-                            self.depth[i] = d;
+            // The samples of this row that can be inside: where each edge function, affine in
+            // x, is not negative, widened by one sample so that the test below alone decides.
+            let (mut lo, mut hi) = (x0 as f32, x1 as f32);
+            for k in 0..3 {
+                if dx[k] > 0.0 {
+                    lo = lo.max(x0 as f32 - row[k] / dx[k] - 1.0);
+                } else if dx[k] < 0.0 {
+                    hi = hi.min(x0 as f32 - row[k] / dx[k] + 1.0);
+                } else if row[k] < 0.0 {
+                    hi = lo - 1.0;
+                }
+            }
+            if lo <= hi {
+                let (from, to) = (lo.ceil() as usize, (hi.floor() as usize).min(x1));
+                let base = y * self.w;
+                let skip = (from - x0) as f32;
+                let mut w = [
+                    row[0] + dx[0] * skip,
+                    row[1] + dx[1] * skip,
+                    row[2] + dx[2] * skip,
+                ];
+                for x in from..=to {
+                    if w[0] >= 0.0 && w[1] >= 0.0 && w[2] >= 0.0 {
+                        let i = base + x;
+                        let d = w[0] * z[0] + w[1] * z[1] + w[2] * z[2];
+                        if !depth_test || d > self.depth[i] {
+                            let k = (w[0] * s[0] + w[1] * s[1] + w[2] * s[2]).clamp(0.0, 255.0);
+                            self.color[i] = lut[k as usize];
+                            if depth_test {
+                                self.depth[i] = d;
+                            }
                         }
                     }
-                }
-                for k in 0..3 {
-                    w[k] += dx[k];
+                    for k in 0..3 {
+                        w[k] += dx[k];
+                    }
                 }
             }
             for k in 0..3 {
