@@ -200,17 +200,19 @@ impl Target {
         let n = (SS * SS) as u32;
         let mut pixels = Vec::with_capacity(w * h);
         for y in 0..h {
+            let rows: [&[u32]; SS] =
+                std::array::from_fn(|sy| &self.color[(y * SS + sy) * self.w..][..self.w]);
             for x in 0..w {
-                let mut sum = [0u32; 3];
-                for sy in 0..SS {
-                    let row = (y * SS + sy) * self.w + x * SS;
-                    for &c in &self.color[row..row + SS] {
-                        sum[0] += c >> 16;
-                        sum[1] += (c >> 8) & 255;
-                        sum[2] += c & 255;
+                // Red and blue summed in two 16-bit lanes at once, green alone.
+                let (mut rb, mut g) = (0u32, 0u32);
+                for row in &rows {
+                    for &c in &row[x * SS..x * SS + SS] {
+                        rb += c & 0x00FF_00FF;
+                        g += c & 0x0000_FF00;
                     }
                 }
-                pixels.push(sum.map(|s| ((s + n / 2) / n) as u8));
+                let mean = |v: u32| ((v + n / 2) / n) as u8;
+                pixels.push([mean(rb >> 16), mean(g >> 8), mean(rb & 0xFFFF)]);
             }
         }
         Image {
