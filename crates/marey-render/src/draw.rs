@@ -236,6 +236,7 @@ pub struct Renderer<'a> {
     bones: Vec<(usize, usize)>,
     bounds: Bounds,
     camera: Option<Camera>,
+    start: Camera,
     span: (f64, f64),
     grid: Vec<(Vec3, Vec3)>,
     trails: Vec<Vec<Vec3>>,
@@ -343,6 +344,14 @@ impl<'a> Renderer<'a> {
                 max: Vec3::ZERO,
             },
             camera: None,
+            start: Camera {
+                eye: Vec3::Z,
+                target: Vec3::ZERO,
+                fov: crate::DEFAULT_FOV,
+                aspect: f64::from(w) / f64::from(h),
+                near: 0.1,
+                far: 2000.0,
+            },
             span: (
                 times.iter().copied().fold(f64::INFINITY, f64::min),
                 times.iter().copied().fold(f64::NEG_INFINITY, f64::max),
@@ -376,8 +385,10 @@ impl<'a> Renderer<'a> {
         r.bounds = Bounds::around(points.iter().copied())
             .ok_or_else(|| Error::new("the scene's positions are not finite"))?;
         let aspect = f64::from(w) / f64::from(h);
+        // The orbit's first position is checked here, and stands in should a later one fail.
+        r.start = options.camera.camera(&r.bounds, &points, aspect, 0.0)?;
         if options.camera != CameraSpec::Orbit {
-            r.camera = Some(options.camera.camera(&r.bounds, &points, aspect, 0.0)?);
+            r.camera = Some(r.start);
         }
         if options.show.grid {
             r.grid = grid_lines(&r.bounds);
@@ -406,7 +417,7 @@ impl<'a> Renderer<'a> {
         let aspect = f64::from(self.options.width) / f64::from(self.options.height);
         CameraSpec::Orbit
             .camera(&self.bounds, &[], aspect, turn)
-            .unwrap_or_else(|_| Camera::look_at(Vec3::Z, Vec3::ZERO, 45.0, aspect).expect("valid"))
+            .unwrap_or(self.start)
     }
 
     /// World matrices of every runtime joint at `time`.

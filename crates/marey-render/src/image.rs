@@ -1,5 +1,5 @@
 //! [`Image`]: an RGB8 picture, written as PNG ([`Image::to_png`]) or, several of them, as one
-//! looping animated GIF ([`gif`]).
+//! looping animated GIF ([`gif()`]).
 //!
 //! Both encoders are deterministic: the same pixels give the same bytes. The GIF's palette is one
 //! global palette of at most 255 colours chosen by median cut over every frame's colours (5 bits

@@ -108,7 +108,7 @@ pub fn render_frames(
 /// frame shown until the next one's time): what `marey demo` writes as `demo.gif`.
 ///
 /// # Errors
-/// As [`render_frames`] and [`gif`].
+/// As [`render_frames`] and [`gif()`].
 pub fn gif_bytes(
     scene: &marey_io::Scene,
     clip: Option<usize>,
