@@ -16,7 +16,7 @@ echo "== rust: fmt, clippy, test, doc"
 cargo fmt --all --check
 cargo clippy --workspace --all-targets --locked -- -D warnings
 cargo test --workspace --exclude marey-py --locked
-RUSTDOCFLAGS="-D warnings" cargo doc -p marey -p marey-io --no-deps --locked
+RUSTDOCFLAGS="-D warnings" cargo doc -p marey -p marey-io -p marey-render --no-deps --locked
 
 echo "== python: wheel into a fresh venv"
 VENV=build/venv
