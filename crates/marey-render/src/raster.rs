@@ -41,6 +41,10 @@ pub(crate) struct Target {
     h: usize,
     color: Vec<u32>,
     depth: Vec<f32>,
+    background: [u8; 3],
+    /// Per sample row, the first and last sample that may have been drawn (first > last: none),
+    /// so that [`resolve`](Self::resolve) copies the background elsewhere.
+    spans: Vec<(usize, usize)>,
 }
 
 impl Target {
@@ -52,7 +56,15 @@ impl Target {
             h,
             color: vec![pack(background); w * h],
             depth: vec![0.0; w * h],
+            background,
+            spans: vec![(usize::MAX, 0); h],
         }
+    }
+
+    /// Marks samples `from..=to` of row `y` as possibly drawn.
+    fn touch(&mut self, y: usize, from: usize, to: usize) {
+        let s = &mut self.spans[y];
+        *s = (s.0.min(from), s.1.max(to));
     }
 
     /// Fills a triangle. With `depth_test`, only samples nearer than what is there are written,
@@ -111,6 +123,7 @@ impl Target {
             }
             if lo <= hi {
                 let (from, to) = (lo.ceil() as usize, (hi.floor() as usize).min(x1));
+                self.touch(y, from, to);
                 let base = y * self.w;
                 let skip = (from - x0) as f32;
                 let mut w = [
@@ -184,6 +197,7 @@ impl Target {
         }
         let r2 = r * r;
         for y in y0 as usize..=y1 as usize {
+            self.touch(y, x0 as usize, x1 as usize);
             let fy = y as f32 + 0.5 - cy;
             for x in x0 as usize..=x1 as usize {
                 let fx = x as f32 + 0.5 - cx;
@@ -194,7 +208,8 @@ impl Target {
         }
     }
 
-    /// The image: each pixel the rounded mean of its samples.
+    /// The image: each pixel the rounded mean of its samples (the background where no sample
+    /// was drawn).
     pub(crate) fn resolve(&self) -> Image {
         let (w, h) = (self.w / SS, self.h / SS);
         let n = (SS * SS) as u32;
@@ -202,7 +217,16 @@ impl Target {
         for y in 0..h {
             let rows: [&[u32]; SS] =
                 std::array::from_fn(|sy| &self.color[(y * SS + sy) * self.w..][..self.w]);
-            for x in 0..w {
+            let (lo, hi) = self.spans[y * SS..(y + 1) * SS]
+                .iter()
+                .fold((usize::MAX, 0), |(lo, hi), s| (lo.min(s.0), hi.max(s.1)));
+            if lo > hi {
+                pixels.extend(std::iter::repeat_n(self.background, w));
+                continue;
+            }
+            let (first, last) = (lo / SS, (hi / SS).min(w - 1));
+            pixels.extend(std::iter::repeat_n(self.background, first));
+            for x in first..=last {
                 // Red and blue summed in two 16-bit lanes at once, green alone.
                 let (mut rb, mut g) = (0u32, 0u32);
                 for row in &rows {
@@ -214,6 +238,7 @@ impl Target {
                 let mean = |v: u32| ((v + n / 2) / n) as u8;
                 pixels.push([mean(rb >> 16), mean(g >> 8), mean(rb & 0xFFFF)]);
             }
+            pixels.extend(std::iter::repeat_n(self.background, w - 1 - last));
         }
         Image {
             width: w as u32,
