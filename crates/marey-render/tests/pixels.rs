@@ -495,3 +495,54 @@ fn bad_options_are_refused_with_one_line() {
     let s = Show::parse(&scene, "grid,trails=b_Head_05,#3,mesh").expect("show");
     assert!(s.grid && s.mesh && !s.joints && s.trails.len() == 2);
 }
+
+#[test]
+fn camera_matrices_are_three_js_ones() {
+    use marey_render::Camera;
+    let cam = Camera::look_at(Vec3::new(1.0, 2.0, 3.0), Vec3::ZERO, 50.0, 1.5)
+        .expect("camera")
+        .with_planes(0.1, 2000.0);
+    // The view undoes the world matrix; the eye maps to the origin, the target onto -z.
+    let id = cam.view_matrix() * cam.world_matrix();
+    assert!(id.abs_diff_eq(Mat4::IDENTITY, 1e-12), "{id}");
+    let t = cam.view_matrix().transform_point3(Vec3::ZERO);
+    assert!(t.x.abs() < 1e-12 && t.y.abs() < 1e-12 && (t.z + 14f64.sqrt()).abs() < 1e-12);
+    // makePerspective(left, right, top, bottom, near, far) with top = near tan(fov/2).
+    let f = 1.0 / 25f64.to_radians().tan();
+    let p = cam.projection_matrix().to_cols_array();
+    let want = [
+        f / 1.5,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        f,
+        0.0,
+        0.0,
+        0.0,
+        0.0,
+        -2000.1 / 1999.9,
+        -1.0,
+        0.0,
+        0.0,
+        -400.0 / 1999.9,
+        0.0,
+    ];
+    for (a, b) in p.iter().zip(want) {
+        assert!((a - b).abs() < 1e-12, "{p:?}");
+    }
+    // The target projects onto the image's centre.
+    let [x, y, d] = cam.project(Vec3::ZERO, 640, 480).expect("in front");
+    assert!(
+        (x - 320.0).abs() < 1e-9 && (y - 240.0).abs() < 1e-9 && (d - 14f64.sqrt()).abs() < 1e-12
+    );
+    // Straight down, as three.js: z nudged by 0.0001, the screen's up towards -z.
+    let top = Camera::look_at(Vec3::new(0.0, 10.0, 0.0), Vec3::ZERO, 45.0, 1.0).expect("camera");
+    let [bx, by, _] = top.basis();
+    assert!(bx.abs_diff_eq(Vec3::X, 1e-12), "{bx}");
+    assert!(by.z < -0.999, "{by}");
+    let [_, y_up, _] = top
+        .project(Vec3::new(0.0, 0.0, -1.0), 100, 100)
+        .expect("in front");
+    assert!(y_up < 50.0, "-z is not up on the screen");
+}
