@@ -271,6 +271,18 @@ fn bad_arguments_give_one_line_and_no_file() {
         assert!(err.contains(needle) && err.contains(dest.as_str()), "{err}");
         assert!(!Path::new(dest).exists());
     }
+    // A folder that exists but cannot be written in (as root too: /proc takes no new files).
+    if cfg!(target_os = "linux") {
+        let dest = "/proc/marey-render-test.png";
+        let r = marey(&[
+            "render", &fox_s, "--clip", "Walk", "--time", "0.5", "--out", dest,
+        ]);
+        let err = String::from_utf8_lossy(&r.stderr);
+        assert_eq!(r.status.code(), Some(1), "{err}");
+        assert_eq!(err.lines().count(), 1, "{err}");
+        assert!(err.starts_with("marey: ") && err.contains(dest), "{err}");
+        assert!(!Path::new(dest).exists());
+    }
     // Nothing was left behind in the folder, temporary files included.
     assert_eq!(std::fs::read_dir(&d).expect("dir").count(), 0);
 }
