@@ -34,6 +34,7 @@ mod base64;
 pub mod bvh;
 pub mod convert;
 pub mod deform;
+pub mod demo;
 pub mod error;
 pub mod gltf;
 pub mod mesh;
