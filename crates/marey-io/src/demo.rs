@@ -17,7 +17,8 @@
 //!   opposition, knees bend in swing. Then [`WALK`]: the same clip with each foot planted by the
 //!   two-bone IK during each stance phase (left foot from phase 0 to [`STANCE`] of each cycle,
 //!   the right half a cycle later) with [`marey::f64::ik::bake()`] at [`FRAME_RATE`], so the
-//!   planted ankle stays exactly where it touched the ground ([`ANKLE_HEIGHT`] above it).
+//!   planted ankle stays exactly where it touched the ground ([`ANKLE_HEIGHT`] above it); the
+//!   IK's weight ramps in and out over [`FADE`] on either side, so the foot does not jump.
 //!
 //! Everything is computed, nothing read: the same call gives the same bits.
 //!
@@ -49,11 +50,13 @@ pub const CYCLE: f64 = 1.0;
 /// Walk cycles in the clips.
 pub const CYCLES: usize = 2;
 /// Forward speed of the hips, metres per second (+z).
-pub const SPEED: f64 = 0.9;
+pub const SPEED: f64 = 0.95;
 /// The fraction of a cycle each foot is on the ground, from its heel strike.
 pub const STANCE: f64 = 0.6;
 /// Height of the ankle joint above the ground, metres, in the rest pose and where planted.
 pub const ANKLE_HEIGHT: f64 = 0.06;
+/// Seconds over which each plant's IK weight ramps up before heel strike and down after toe-off.
+pub const FADE: f64 = 0.1;
 /// Frames per second of the planted clip.
 pub const FRAME_RATE: f64 = 30.0;
 /// Vertices around each capsule ring.
@@ -151,8 +154,8 @@ const BODY: usize = JOINTS.len();
 /// The left leg's keys over one cycle, degrees, from the left heel strike: the thigh's pitch
 /// (+ swings the leg back), the knee's bend (+ bends it), and the ankle's pitch (+ points the
 /// toe down) added to what keeps the foot level.
-const THIGH: [f64; 8] = [-22.0, -14.0, -4.0, 6.0, 14.0, 16.0, -2.0, -20.0];
-const KNEE: [f64; 8] = [5.0, 12.0, 8.0, 5.0, 8.0, 35.0, 60.0, 25.0];
+const THIGH: [f64; 8] = [-22.0, -14.0, -6.0, 0.0, 4.0, 8.0, -4.0, -20.0];
+const KNEE: [f64; 8] = [5.0, 12.0, 8.0, 5.0, 10.0, 35.0, 60.0, 35.0];
 const ANKLE: [f64; 8] = [0.0, 0.0, 0.0, 0.0, 0.0, 15.0, 0.0, -5.0];
 
 /// The seconds between keys.
@@ -222,7 +225,7 @@ fn keyed_walk() -> RawClip {
         let p = |k: i64| {
             Vec3::new(
                 0.015 * cos(k, 0.25),
-                0.875 + 0.015 * (2.0 * TAU * (phase(k) - 0.25)).cos(),
+                0.915 + 0.01 * (2.0 * TAU * (phase(k) - 0.25)).cos(),
                 SPEED * dt * k as f64,
             )
         };
@@ -322,6 +325,7 @@ fn planted(skeleton: &Skeleton, keyed: &Clip) -> Result<Clip> {
         };
         let options = BakeOptions {
             frame_rate: FRAME_RATE,
+            fade: FADE,
             two_bone: Some(TwoBoneIk {
                 // The knee points forward and bends about its -x axis.
                 pole: Vec3::Z,
