@@ -1,8 +1,9 @@
 //! `marey`: the command line, as a library ([`main_with_args`]) that the `marey` binary and the
 //! Python package's `marey` command call.
 //!
-//! - `marey demo` prints the lecture's interpolation chapter worked out by the engine: the quiz
-//!   rotations, lerp against slerp, and a Hermite curve with its velocity.
+//! - `marey demo [--out DIR]`: a character built in code walking with its feet planted by IK,
+//!   drawn to DIR (`./demo`) as demo.gif, curves.svg and slerp.svg; `--tables` prints the
+//!   lecture's interpolation chapter worked out by the engine instead (see [`demo`]).
 //! - `marey inspect FILE`: the skeleton tree, clips, skins, meshes and warnings of a BVH, `.gltf`
 //!   or `.glb` file.
 //! - `marey sample FILE [--clip C] [--time T] [--format json|table]`: local and world
@@ -34,7 +35,7 @@ use anyhow::anyhow;
 use clap::{CommandFactory, Parser, Subcommand, ValueEnum};
 
 mod convert;
-mod demo;
+pub mod demo;
 mod fk;
 mod ik;
 mod inspect;
@@ -63,9 +64,17 @@ pub enum Format {
 
 #[derive(Subcommand)]
 enum Command {
-    /// Print the built-in demonstration: the lecture's quiz rotations, lerp against slerp as a
-    /// table, and a Hermite curve sampled with its velocity.
-    Demo,
+    /// Make the demo: a character built in code walking on Hermite curves with its feet planted
+    /// by IK, drawn to DIR/demo.gif, DIR/curves.svg and DIR/slerp.svg (--tables: print the
+    /// lecture's quiz rotations, lerp against slerp and a Hermite curve as tables instead).
+    Demo {
+        /// The folder to write into (made if its parent exists).
+        #[arg(long, value_name = "DIR", default_value = "demo")]
+        out: PathBuf,
+        /// Print the lecture's interpolation tables instead of making the files.
+        #[arg(long)]
+        tables: bool,
+    },
     /// Show a file's skeleton tree (with node indices), clips (durations, key counts,
     /// interpolation kinds), skins, meshes and every warning found while reading it.
     Inspect {
@@ -428,7 +437,7 @@ pub fn display_name(scene: &marey_io::Scene, j: usize) -> String {
 fn run(command: Command) -> anyhow::Result<()> {
     let mut out = std::io::stdout().lock();
     match command {
-        Command::Demo => demo::run(&mut out),
+        Command::Demo { out: dir, tables } => demo::run(&dir, tables, &mut out),
         Command::Inspect { file } => inspect::run(&file, &mut out),
         Command::Sample {
             file,
