@@ -5,7 +5,8 @@
 //! imported into one [`Scene`] of engine types (`marey::f64::anim`: a skeleton over every node,
 //! clips by name and index, skins) with the warnings found, and glTF meshes ([`mesh`]: positions,
 //! normals, tangents, triangles, every joint-influence set, morph targets) ready for the engine's
-//! skinning as [`Surface`]s ([`deform`]).
+//! skinning as [`Surface`]s ([`deform`]). [`demo::walker`] builds a walking character in code, a
+//! [`Scene`] like any loaded one.
 //!
 //! ```no_run
 //! let scene = marey_io::load("Fox.glb")?;
