@@ -391,3 +391,21 @@ def ik_bake(
 # --- cli.rs ----------------------------------------------------------------------------------
 
 def _cli_main(argv: list[str]) -> int: ...
+
+# --- plot.rs ---------------------------------------------------------------------------------
+
+# (y_label, line names, values (L, N), key indices per line, tangent handles (T, 2, 2) per line)
+_PanelParts = tuple[str, list[str], _F64, list[npt.NDArray[np.int64]], list[_F64]]
+# (title, x_label, x_name, xs (N,), panels)
+_ChartParts = tuple[str, str, str, _F64, list[_PanelParts]]
+
+def joint_series(
+    skeleton: SkeletonCore,
+    clip: ClipCore,
+    joints: list[int],
+    what: str,
+    space: str = "local",
+    seq: str = "XYZ",
+    fps: float = 240.0,
+) -> _ChartParts: ...
+def compare_series(methods: list[str], keys: _F64, samples: int = 200) -> _ChartParts: ...

@@ -14,6 +14,7 @@ mod interp;
 // inverse kinematics
 mod ik;
 mod order;
+mod plot;
 mod rotation;
 mod scene;
 mod skin;
@@ -29,5 +30,6 @@ fn _marey(m: &Bound<'_, PyModule>) -> PyResult<()> {
     skin::register(m)?;
     ik::register(m)?;
     cli::register(m)?;
+    plot::register(m)?;
     Ok(())
 }
