@@ -17,6 +17,7 @@ import pytest
 
 import marey._scene
 import marey._skin
+import marey.plot
 
 ROOT = pathlib.Path(__file__).resolve().parents[2]
 DATA = ROOT.parent / "shared" / "data"
@@ -70,7 +71,7 @@ def test_docstring_examples_on_fox(folder: pathlib.Path) -> None:
     finder = doctest.DocTestFinder()
     runner = doctest.DocTestRunner(optionflags=doctest.ELLIPSIS | doctest.NORMALIZE_WHITESPACE)
     ran = 0
-    for module in (marey._scene, marey._skin):
+    for module in (marey._scene, marey._skin, marey.plot):
         for test in finder.find(module):
             if not any("Fox.glb" in ex.source for ex in test.examples):
                 continue
