@@ -17,6 +17,8 @@
 //!   `sample` prints a pose (plus `reached`, `error`, `iterations`), or baked over the clip.
 //! - `marey plot`: a joint's curves, the interpolation methods, or gimbal lock, as .svg or .png
 //!   (and `--data` CSV); see [`plot`].
+//! - `marey render FILE [--clip C] (--time T | --fps F [--from A] [--to B]) --out PATH`: frames
+//!   drawn by `marey_render` to a .png, an animated .gif or a folder of PNGs.
 //!
 //! Nodes are listed by their index in the file (glTF node index; BVH joint order with End Sites
 //! as joints named `<parent>_end`). Wherever a command takes a joint it accepts a name or `#N`
@@ -38,6 +40,7 @@ mod ik;
 mod inspect;
 pub mod npz;
 pub mod plot;
+mod render;
 mod sample;
 mod skin;
 
@@ -193,6 +196,9 @@ enum Command {
     /// Plot a joint's curves over a clip (keys and tangents marked), lerp/nlerp/slerp/squad
     /// compared (--compare), or Euler angles through gimbal lock (--gimbal), as .svg or .png.
     Plot(plot::PlotArgs),
+    /// Draw frames of a clip (mesh, skeleton, joints, trails, grid) to a .png, an animated .gif
+    /// or a folder of PNGs.
+    Render(render::RenderArgs),
 }
 
 /// A time in seconds as marey prints it everywhere (CSV, tables, notes, errors): the shortest
@@ -491,6 +497,7 @@ fn run(command: Command) -> anyhow::Result<()> {
             &mut out,
         ),
         Command::Plot(args) => plot::run(&args),
+        Command::Render(args) => render::run(&args),
     }
 }
 
