@@ -409,3 +409,16 @@ def joint_series(
     fps: float = 240.0,
 ) -> _ChartParts: ...
 def compare_series(methods: list[str], keys: _F64, samples: int = 200) -> _ChartParts: ...
+def render_frame(
+    skeleton: SkeletonCore,
+    clip: ClipCore | None,
+    skins: list[SkinCore],
+    meshes: MeshesCore | None,
+    time: float,
+    width: int,
+    height: int,
+    camera: str = "front",
+    show: str | None = None,
+    background: tuple[int, int, int] | None = None,
+    skin: str = "lbs",
+) -> npt.NDArray[np.uint8]: ...

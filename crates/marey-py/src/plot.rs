@@ -8,6 +8,10 @@
 //! int64 indices into `xs` where line `l` has a key, `tangents[l]` its CUBICSPLINE handles
 //! `(T, 2, 2)`, `[[x0, y0], [x1, y1]]` in data units. Joints cross in the file's order
 //! (`order.rs`); quaternions are `(x, y, z, w)`. The work runs with the GIL released.
+//!
+//! `render_frame` is `marey_render::render_frame` (what `marey render --time T` draws) over the
+//! scene put back together from what `marey.load` kept (skeleton, one clip, skins, meshes), as
+//! an `(H, W, 3)` uint8 array.
 
 use marey::f64::euler::EulerSequence;
 use marey_plot::series::{compare_chart, joint_chart, Compare, Space, What};
@@ -18,7 +22,8 @@ use pyo3::prelude::*;
 
 use crate::convert::{rows, IntoPy};
 use crate::order::runtime_index;
-use crate::scene::{check_clip, ClipCore, SkeletonCore};
+use crate::scene::{check_clip, ClipCore, SkeletonCore, SkinCore};
+use crate::skin::MeshesCore;
 
 /// One panel as Python values: y label, line names, values `(L, N)`, key indices per line,
 /// tangent handles per line `(T, 2, 2)`.
@@ -151,6 +156,74 @@ fn compare_series<'py>(
     chart_parts(py, chart)
 }
 
+/// One frame of the scene `skeleton`, `skins` and `meshes` (None: no drawn meshes) at `time`
+/// of `clip` (None: the rest pose), `width` x `height` pixels, as `marey render --time` draws
+/// it: `camera` a preset or `eye=X,Y,Z,target=X,Y,Z[,fov=DEG]`, `show` a comma-separated list
+/// (None: the default for the scene), `background` RGB, `skin` "lbs", "dqs" or "cor". Returns
+/// the `(height, width, 3)` uint8 image, rows from the top; GIL released.
+#[pyfunction]
+#[pyo3(signature = (skeleton, clip, skins, meshes, time, width, height, camera = "front", show = None, background = None, skin = "lbs"))]
+#[allow(clippy::too_many_arguments)]
+fn render_frame<'py>(
+    py: Python<'py>,
+    skeleton: &SkeletonCore,
+    clip: Option<&ClipCore>,
+    skins: Vec<PyRef<'_, SkinCore>>,
+    meshes: Option<&MeshesCore>,
+    time: f64,
+    width: u32,
+    height: u32,
+    camera: &str,
+    show: Option<&str>,
+    background: Option<[u8; 3]>,
+    skin: &str,
+) -> PyResult<Bound<'py, PyArray3<u8>>> {
+    let sk = skeleton.core();
+    if let Some(c) = clip {
+        check_clip(c.core(), sk)?;
+    }
+    let render_err = |e: marey_render::Error| PyValueError::new_err(e.to_string());
+    let camera = marey_render::CameraSpec::parse(camera).map_err(render_err)?;
+    let method = marey_io::method_from_name(skin).map_err(PyValueError::new_err)?;
+    let clips: Vec<_> = clip.map(|c| c.core().clone()).into_iter().collect();
+    let scene = match meshes {
+        Some(m) => marey_io::Scene {
+            clips,
+            ..m.scene().clone()
+        },
+        None => marey_io::Scene {
+            skeleton: sk.clone(),
+            clips,
+            skins: skins.iter().map(|s| s.core().clone()).collect(),
+            meshes: Vec::new(),
+            mesh_instances: Vec::new(),
+            scenes: Vec::new(),
+            default_scene: 0,
+            warnings: Vec::new(),
+            source: marey_io::Source::Gltf,
+            document: skeleton.document().cloned(),
+        },
+    };
+    let show = match show {
+        Some(s) => marey_render::Show::parse(&scene, s).map_err(render_err)?,
+        None => marey_render::Show::default_for(&scene),
+    };
+    let options = marey_render::Options {
+        width,
+        height,
+        background: background.unwrap_or(marey_render::BACKGROUND),
+        show,
+        skin: method,
+        camera,
+    };
+    let clip = (!scene.clips.is_empty()).then_some(0);
+    let image = py
+        .detach(|| marey_render::render_frame(&scene, clip, time, &options))
+        .map_err(render_err)?;
+    let (w, h) = (image.width as usize, image.height as usize);
+    PyArray1::from_vec(py, image.pixels.as_flattened().to_vec()).reshape([h, w, 3])
+}
+
 // The defaults above, written out so that Python sees them (`help`, stubtest), are these.
 const _: () = assert!(marey_plot::DEFAULT_FPS == 240.0 && marey_plot::DEFAULT_SAMPLES == 200);
 
@@ -158,5 +231,6 @@ const _: () = assert!(marey_plot::DEFAULT_FPS == 240.0 && marey_plot::DEFAULT_SA
 pub fn register(m: &Bound<'_, PyModule>) -> PyResult<()> {
     m.add_function(wrap_pyfunction!(joint_series, m)?)?;
     m.add_function(wrap_pyfunction!(compare_series, m)?)?;
+    m.add_function(wrap_pyfunction!(render_frame, m)?)?;
     Ok(())
 }

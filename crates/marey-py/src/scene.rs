@@ -389,6 +389,11 @@ impl SkeletonCore {
     pub(crate) fn core(&self) -> &Skeleton {
         &self.inner
     }
+
+    /// The glTF document it was read from, if any.
+    pub(crate) fn document(&self) -> Option<&std::sync::Arc<marey_io::GltfDocument>> {
+        self.document.as_ref()
+    }
 }
 
 /// Checks the shapes of a batch FK call and returns the number of frames.
@@ -787,6 +792,11 @@ pub struct SkinCore {
 }
 
 impl SkinCore {
+    /// The engine skin (for the other binding files).
+    pub(crate) fn core(&self) -> &Skin {
+        &self.inner
+    }
+
     /// Wraps an engine skin over `skeleton`.
     fn new(inner: Skin, skeleton: &Skeleton) -> SkinCore {
         let file_joints = inner

@@ -284,6 +284,11 @@ pub struct MeshesCore {
 }
 
 impl MeshesCore {
+    /// The scene the meshes were read with (no clips), for the renderer (`plot.rs`).
+    pub(crate) fn scene(&self) -> &Scene {
+        &self.scene
+    }
+
     /// The meshes of `scene`, when it has drawn ones (moved out; the skeleton and skins copied).
     pub(crate) fn take(scene: &mut Scene) -> Option<MeshesCore> {
         if scene.mesh_instances.is_empty() {
