@@ -8,6 +8,9 @@ norm over ``u``). The numbers are computed by marey's engine, the same series th
 draws as SVG and writes as CSV (``--data``), and the figure's lines hold exactly them:
 ``joint_series`` and ``compare_series`` give them without drawing.
 
+``marey.plot.render(scene, clip, time)`` is the software renderer's frame (what ``marey render
+--time`` writes) as an ``(H, W, 3)`` uint8 array, for ``plt.imshow`` or any image library.
+
 This module imports without matplotlib; only :func:`joint` and :func:`compare` need it, and say
 so when it is missing.
 
@@ -55,7 +58,7 @@ import numpy as np
 from . import _marey
 from ._scene import Clip, Scene
 
-__all__ = ["joint", "compare", "joint_series", "compare_series", "Series", "Panel"]
+__all__ = ["joint", "compare", "render", "joint_series", "compare_series", "Series", "Panel"]
 
 DEFAULT_FPS = 240.0
 """Samples per second of :func:`joint` (key times are always added)."""
@@ -367,3 +370,121 @@ def compare(
         _draw(a, series, panel)
     axes[0].set_title(series.title)
     return axes
+
+
+def _camera(camera: Any) -> str:
+    if isinstance(camera, str):
+        return camera
+    if isinstance(camera, dict):
+        unknown = set(camera) - {"eye", "target", "fov"}
+        if unknown or "eye" not in camera or "target" not in camera:
+            raise ValueError(f"Expected `camera` as {{'eye': (x, y, z), 'target': (x, y, z), 'fov': deg}}, got keys {sorted(camera)}.")
+        parts = []
+        for key in ("eye", "target"):
+            v = np.asarray(camera[key], dtype=np.float64)
+            if v.shape != (3,):
+                raise ValueError(f"Expected camera `{key}` to have shape (3,), got {v.shape}.")
+            parts.append(f"{key}=" + ",".join(repr(float(x)) for x in v))
+        if "fov" in camera:
+            parts.append(f"fov={float(camera['fov'])!r}")
+        return ",".join(parts)
+    raise TypeError(f"Expected `camera` to be a str or a dict with eye, target and fov, got {type(camera).__name__}.")
+
+
+def _background(background: Any) -> Optional[tuple[int, int, int]]:
+    if background is None:
+        return None
+    if isinstance(background, str):
+        h = background[1:] if background.startswith("#") else background
+        if len(h) != 6 or any(c not in "0123456789abcdefABCDEF" for c in h):
+            raise ValueError(f"Expected `background` as 'RRGGBB' (six hexadecimal digits), got {background!r}.")
+        return (int(h[0:2], 16), int(h[2:4], 16), int(h[4:6], 16))
+    b = np.asarray(background)
+    if b.shape != (3,) or not np.issubdtype(b.dtype, np.integer) or b.min() < 0 or b.max() > 255:
+        raise ValueError(f"Expected `background` as 'RRGGBB' or three ints from 0 to 255, got {background!r}.")
+    return (int(b[0]), int(b[1]), int(b[2]))
+
+
+def render(
+    scene: Scene,
+    clip: Union[Clip, str, int, None] = None,
+    time: float = 0.0,
+    size: tuple[int, int] = (640, 480),
+    camera: Union[str, dict[str, Any]] = "front",
+    show: Union[str, Sequence[str], None] = None,
+    *,
+    background: Union[str, Sequence[int], None] = None,
+    skin: str = "lbs",
+) -> np.ndarray:
+    """The software renderer's frame of ``scene`` at ``time`` of ``clip``: the same pixels as
+    ``marey render FILE --clip C --time T --out frame.png`` (no matplotlib needed).
+
+    Parameters
+    ----------
+    scene : Scene
+        From :func:`marey.load` (its meshes are drawn as read).
+    clip : Clip, str, int or None
+        The clip; None for the first one (the rest pose for a file without clips).
+    time : float
+        Seconds into the clip (clamped into it by the sampler).
+    size : (int, int)
+        ``(width, height)`` in pixels, each from 1 to 16384.
+    camera : str or dict
+        ``"front"``, ``"side"``, ``"top"`` or ``"orbit"`` (framing what is drawn over the whole
+        clip), or a perspective camera ``{"eye": (x, y, z), "target": (x, y, z), "fov": 45}``
+        (also as the string ``"eye=X,Y,Z,target=X,Y,Z,fov=DEG"``): three.js's
+        ``PerspectiveCamera(fov, W / H)`` with ``lookAt(target)``, up +Y, ``fov`` vertical in
+        degrees, in the file's units.
+    show : str, sequence of str or None
+        What is drawn: ``"mesh"``, ``"skeleton"``, ``"joints"``, ``"grid"``,
+        ``"trails=J1,J2"`` (comma-separated or as a list); None: mesh and grid for a file with
+        a mesh, else skeleton, joints and grid.
+    background : str, (int, int, int) or None
+        ``"RRGGBB"`` or RGB; None: ``f0f0ec``.
+    skin : {"lbs", "dqs", "cor"}
+        How skinned meshes are deformed.
+
+    Returns
+    -------
+    ndarray of uint8, shape (height, width, 3)
+        RGB, rows from the top.
+
+    Raises
+    ------
+    TypeError
+        ``scene``, ``clip``, ``size`` or ``camera`` of the wrong kind.
+    ValueError
+        A size out of range, a non-finite time, an unknown camera, show item, trail joint or
+        skinning method, a camera inside what it looks at, ``mesh`` for a file without meshes.
+    """
+    if not isinstance(scene, Scene):
+        raise TypeError(f"Expected `scene` to be a marey.Scene (from marey.load), got {type(scene).__name__}.")
+    c = _clip(scene, clip) if clip is not None or len(scene.clips) else None
+    if isinstance(size, (str, bytes)) or not isinstance(size, Sequence) or len(size) != 2:
+        raise TypeError(f"Expected `size` to be (width, height), got {size!r}.")
+    for v in size:
+        if isinstance(v, (bool, np.bool_)) or not isinstance(v, (int, np.integer)):
+            raise TypeError(f"Expected `size` to be two ints (width, height), got {size!r}.")
+    w, h = int(size[0]), int(size[1])
+    if not (1 <= w <= 16384 and 1 <= h <= 16384):
+        raise ValueError(f"Expected `size` (width, height) from 1 to 16384 pixels each, got {size!r}.")
+    t = float(time)
+    if not np.isfinite(t):
+        raise ValueError(f"Expected `time` to be a finite number of seconds, got {time!r}.")
+    if show is not None and not isinstance(show, str):
+        show = ",".join(show)
+    if not isinstance(skin, str):
+        raise TypeError(f"Expected `skin` to be 'lbs', 'dqs' or 'cor', got {type(skin).__name__}.")
+    return _marey.render_frame(
+        scene.skeleton._core,
+        None if c is None else c._core,
+        [s._core for s in scene.skins],
+        scene.__dict__.get("_meshes_core"),
+        t,
+        w,
+        h,
+        _camera(camera),
+        show,
+        _background(background),
+        skin,
+    )

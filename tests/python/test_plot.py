@@ -348,3 +348,168 @@ def test_bad_input_gives_typed_errors(fox: marey.Scene) -> None:
         marey.plot.compare_series([[0, 0, 0, 0], [0, 0, 1, 0]])
     with pytest.raises(ValueError):
         marey.plot.compare_series([[0, 0, 0, np.nan], [0, 0, 1, 0]])
+
+
+# --- marey.plot.render: the software renderer's frame ---------------------------------------
+
+CMU = DATA / "bvh" / "cmu-cgspeed" / "01_01.bvh"
+JOINT_COLOR = (220, 40, 40)
+
+
+def decode_png(data: bytes) -> np.ndarray:
+    """An 8-bit RGB, non-interlaced PNG as an (H, W, 3) uint8 array: chunks, zlib, the five
+    row filters of the PNG spec (section 9), written here so that the test needs no imaging
+    library."""
+    import struct
+    import zlib
+
+    assert data[:8] == b"\x89PNG\r\n\x1a\n"
+    pos, idat, ihdr = 8, b"", None
+    while pos < len(data):
+        (n,) = struct.unpack(">I", data[pos : pos + 4])
+        kind, body = data[pos + 4 : pos + 8], data[pos + 8 : pos + 8 + n]
+        if kind == b"IHDR":
+            ihdr = struct.unpack(">IIBBBBB", body)
+        elif kind == b"IDAT":
+            idat += body
+        pos += 12 + n
+    w, h, depth, colour, _, _, interlace = ihdr
+    assert (depth, colour, interlace) == (8, 2, 0), ihdr
+    raw = zlib.decompress(idat)
+    stride, bpp = 3 * w, 3
+    out = np.zeros((h, stride), dtype=np.int64)
+    prev = np.zeros(stride, dtype=np.int64)
+    for y in range(h):
+        f = raw[y * (stride + 1)]
+        line = np.frombuffer(raw, dtype=np.uint8, count=stride, offset=y * (stride + 1) + 1).astype(np.int64)
+        if f == 0:
+            cur = line
+        elif f == 2:
+            cur = (line + prev) % 256
+        else:
+            cur = line.copy()
+            for i in range(stride):
+                a = cur[i - bpp] if i >= bpp else 0
+                b = prev[i]
+                c = prev[i - bpp] if i >= bpp else 0
+                if f == 1:
+                    pred = a
+                elif f == 3:
+                    pred = (a + b) // 2
+                else:
+                    p = a + b - c
+                    pa, pb, pc = abs(p - a), abs(p - b), abs(p - c)
+                    pred = a if pa <= pb and pa <= pc else (b if pb <= pc else c)
+                cur[i] = (cur[i] + pred) % 256
+        out[y] = cur
+        prev = cur
+    return out.astype(np.uint8).reshape(h, w, 3)
+
+
+def three_js_pixels(eye, target, fov, w, h, points) -> np.ndarray:
+    """Pixel coordinates of world points through three.js's PerspectiveCamera(fov, w / h) at
+    `eye` after lookAt(target), up +Y: view basis z = eye - target, x = up x z, y = z x x;
+    NDC (f / aspect * x / -z, f * y / -z), f = 1 / tan(fov / 2); pixels from the top left."""
+    eye, target = np.asarray(eye, float), np.asarray(target, float)
+    z = eye - target
+    z /= np.linalg.norm(z)
+    x = np.cross([0.0, 1.0, 0.0], z)
+    x /= np.linalg.norm(x)
+    y = np.cross(z, x)
+    d = np.asarray(points, float) - eye
+    xv, yv, zv = d @ x, d @ y, d @ z
+    f = 1 / np.tan(np.radians(fov) / 2)
+    ndc_x, ndc_y = f / (w / h) * xv / -zv, f * yv / -zv
+    return np.stack([(ndc_x + 1) / 2 * w, (1 - ndc_y) / 2 * h], axis=1)
+
+
+def test_render_is_the_command_lines_frame(fox: marey.Scene, tmp_path: pathlib.Path) -> None:
+    image = marey.plot.render(fox, "Walk", 0.5, size=(96, 72))
+    assert image.shape == (72, 96, 3) and image.dtype == np.uint8
+    exe = pathlib.Path(sys.executable).parent / "marey"
+    out = tmp_path / "fox.png"
+    args = [str(FOX), "--clip", "Walk", "--time", "0.5", "--size", "96x72", "--out", str(out)]
+    r = subprocess.run([str(exe), "render", *args], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(image, decode_png(out.read_bytes()))
+    # Something is drawn (the mesh over the grid), and it is deterministic.
+    assert len(np.unique(image.reshape(-1, 3), axis=0)) > 10
+    assert np.array_equal(image, marey.plot.render(fox, fox.clips["Walk"], 0.5, size=(96, 72)))
+    # The same with the options the command line takes.
+    kw = dict(camera="side", show="mesh,skeleton,joints", background="203040", skin="dqs")
+    image = marey.plot.render(fox, "Run", 0.2, (80, 60), **kw)
+    cli = ["--camera", "side", "--show", "mesh,skeleton,joints", "--background", "203040", "--skin", "dqs"]
+    args = [str(FOX), "--clip", "Run", "--time", "0.2", "--size", "80x60", *cli, "--out", str(out)]
+    r = subprocess.run([str(exe), "render", *args], capture_output=True, text=True, timeout=120)
+    assert r.returncode == 0, r.stderr
+    assert np.array_equal(image, decode_png(out.read_bytes()))
+
+
+def test_render_joints_at_their_projected_positions() -> None:
+    scene = marey.load(need(CMU))
+    clip = scene.clips[0]
+    t = 2.0
+    world = clip.world_positions([t])[0]
+    lo, hi = world.min(axis=0), world.max(axis=0)
+    centre, ext = (lo + hi) / 2, float(np.max(hi - lo))
+    # From the -z side of the whole clip's bounds (the renderer refuses an eye inside them or
+    # with part of them behind it), looking at the figure at time t.
+    all_world = clip.world_positions(np.linspace(0, clip.duration, 60)).reshape(-1, 3)
+    eye = np.array([centre[0] + 0.2 * ext, centre[1] + 0.3 * ext, all_world[:, 2].min() - 1.2 * ext])
+    fov, (w, h) = 50.0, (480, 360)
+    camera = {"eye": eye, "target": centre, "fov": fov}
+    image = marey.plot.render(scene, clip, t, (w, h), camera=camera, show="joints", background=(0, 0, 0))
+    px = three_js_pixels(eye, centre, fov, w, h, world)
+    checked = 0
+    for k, (x, y) in enumerate(px):
+        others = np.delete(px, k, axis=0)
+        alone = np.min(np.hypot(*(others - [x, y]).T)) > 13
+        if not (alone and 8 < x < w - 8 and 8 < y < h - 8):
+            continue
+        # The pixel under the projected centre is the joint colour, and the disc's centroid
+        # (pixels weighted by how far they went from black towards it) is within 0.5 px.
+        assert tuple(image[int(y), int(x)]) == JOINT_COLOR, (k, x, y)
+        ys, xs = np.mgrid[int(y) - 6 : int(y) + 7, int(x) - 6 : int(x) + 7]
+        a = (image[ys, xs] / np.array(JOINT_COLOR)).mean(axis=2)
+        cx, cy = (a * (xs + 0.5)).sum() / a.sum(), (a * (ys + 0.5)).sum() / a.sum()
+        assert abs(cx - x) <= 0.5 and abs(cy - y) <= 0.5, (k, cx, cy, x, y)
+        checked += 1
+    assert checked >= 5, checked
+    # Nothing but discs: far from every joint the background stays black.
+    far = np.ones((h, w), bool)
+    yy, xx = np.mgrid[0:h, 0:w]
+    for x, y in px:
+        far &= np.hypot(xx + 0.5 - x, yy + 0.5 - y) > 8
+    assert far.sum() > 0.5 * w * h and not image[far].any()
+
+
+def test_render_bad_input(fox: marey.Scene) -> None:
+    with pytest.raises(TypeError, match="marey.Scene"):
+        marey.plot.render("Fox.glb")
+    with pytest.raises(ValueError, match="from 1 to 16384"):
+        marey.plot.render(fox, "Walk", 0.5, size=(0, 10))
+    with pytest.raises(TypeError, match="`size`"):
+        marey.plot.render(fox, "Walk", 0.5, size=(10.5, 10))
+    with pytest.raises(TypeError, match="`size`"):
+        marey.plot.render(fox, "Walk", 0.5, size="64x48")
+    with pytest.raises(ValueError, match="finite"):
+        marey.plot.render(fox, "Walk", float("nan"))
+    with pytest.raises(ValueError, match="camera"):
+        marey.plot.render(fox, "Walk", 0.5, (32, 24), camera="behind")
+    with pytest.raises(ValueError, match="camera"):
+        marey.plot.render(fox, "Walk", 0.5, (32, 24), camera={"eye": (0, 0, 0)})
+    with pytest.raises(ValueError, match="eye"):
+        marey.plot.render(fox, "Walk", 0.5, (32, 24), camera={"eye": (0, 30, 0), "target": (0, 30, 10)})
+    with pytest.raises(ValueError, match="unknown item"):
+        marey.plot.render(fox, "Walk", 0.5, (32, 24), show="mesh,bones")
+    with pytest.raises(ValueError, match="trail"):
+        marey.plot.render(fox, "Walk", 0.5, (32, 24), show=["mesh", "trails=nobody"])
+    with pytest.raises(ValueError, match="background"):
+        marey.plot.render(fox, "Walk", 0.5, (32, 24), background="red")
+    with pytest.raises(ValueError, match="lbs"):
+        marey.plot.render(fox, "Walk", 0.5, (32, 24), skin="quat")
+    with pytest.raises(KeyError):
+        marey.plot.render(fox, "Jump", 0.5, (32, 24))
+    scene = marey.load(need(CMU))
+    with pytest.raises(ValueError, match="no mesh"):
+        marey.plot.render(scene, 0, 0.5, (32, 24), show="mesh")
