@@ -140,7 +140,7 @@ def _clip(scene: Any, clip: Any) -> Clip:
             raise ValueError(f"the clip {clip.name!r} does not belong to this scene's skeleton")
         return clip
     if isinstance(clip, (str, int, np.integer)) and not isinstance(clip, (bool, np.bool_)):
-        return scene.clip(clip)
+        return scene.clip(clip if isinstance(clip, str) else int(clip))
     raise TypeError(f"Expected `clip` to be a marey.Clip, a clip name or an index, got {type(clip).__name__}.")
 
 

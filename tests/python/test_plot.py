@@ -513,3 +513,11 @@ def test_render_bad_input(fox: marey.Scene) -> None:
     scene = marey.load(need(CMU))
     with pytest.raises(ValueError, match="no mesh"):
         marey.plot.render(scene, 0, 0.5, (32, 24), show="mesh")
+
+
+def test_clip_by_numpy_index_and_default(fox: marey.Scene) -> None:
+    a = marey.plot.joint_series(fox, np.int64(1), "b_Hip_01", fps=30)
+    b = marey.plot.joint_series(fox, "Walk", "b_Hip_01", fps=30)
+    assert np.array_equal(a.panels[0].values, b.panels[0].values)
+    first = marey.plot.joint_series(fox, None, "b_Hip_01", fps=30)
+    assert first.title.endswith(f"({fox.clips[0].name})")
