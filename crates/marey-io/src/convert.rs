@@ -451,6 +451,20 @@ pub fn save(path: impl AsRef<Path>, scene: &Scene, options: &SaveOptions) -> Res
                     )),
                 }
             }
+            if scene.document.is_none() && !scene.meshes.is_empty() {
+                // A scene built in code (marey_io::demo::walker) has meshes but no document to
+                // write them from.
+                warnings.push(format!(
+                    "{}: {} not written: glTF meshes are written from the file they were read \
+                     from, and this scene has none",
+                    path.display(),
+                    if scene.meshes.len() == 1 {
+                        "1 mesh".to_string()
+                    } else {
+                        format!("{} meshes", scene.meshes.len())
+                    }
+                ));
+            }
             warnings.extend(crate::gltf::save_gltf(
                 path,
                 &scene.skeleton,

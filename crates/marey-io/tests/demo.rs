@@ -201,7 +201,9 @@ fn round_trips_through_glb() {
     let s = walker().unwrap();
     let dir = common::scratch("demo");
     let out = dir.join("walker.glb");
-    marey_io::save(&out, &s, &marey_io::SaveOptions::default()).unwrap();
+    let w = marey_io::save(&out, &s, &marey_io::SaveOptions::default()).unwrap();
+    // The mesh has no source document to be written from, and says so.
+    assert!(w.iter().any(|w| w.contains("1 mesh not written")), "{w:?}");
     let back = marey_io::load(&out).unwrap();
     assert_eq!(back.clips.len(), 2);
     let sk = &back.skeleton;
