@@ -527,6 +527,11 @@ def test_file_errors(tmp_path: pathlib.Path) -> None:
         marey.load(junk)
     with pytest.raises(ValueError, match="position_mode"):
         marey.load(need(WALK), position_mode="sideways")
+    # A folder is named as such, with the exception type Python's own open() raises.
+    folder = tmp_path / "folder.glb"
+    folder.mkdir()
+    with pytest.raises(IsADirectoryError, match="folder.glb: a directory, not a file"):
+        marey.load(folder)
 
 
 def test_save_errors(fox: marey.Scene, tmp_path: pathlib.Path) -> None:
@@ -544,8 +549,14 @@ def test_save_errors(fox: marey.Scene, tmp_path: pathlib.Path) -> None:
         marey.save(tmp_path / "fox.bvh", fox, fps=0)
     with pytest.raises(TypeError):
         marey.save(tmp_path / "fox.glb", "fox")
-    with pytest.raises(OSError):
+    with pytest.raises(FileNotFoundError, match="does not exist"):
         marey.save(tmp_path / "no" / "such" / "dir" / "fox.glb", fox)
+    (tmp_path / "taken.glb").mkdir()
+    with pytest.raises(IsADirectoryError, match="a directory, not a file"):
+        marey.save(tmp_path / "taken.glb", fox)
+    (tmp_path / "plain").write_text("")
+    with pytest.raises(NotADirectoryError, match="is not a folder"):
+        marey.save(tmp_path / "plain" / "fox.glb", fox)
     assert not (tmp_path / "fox.bvh").exists()
 
 

@@ -521,7 +521,12 @@ where
     T: Into<std::ffi::OsString> + Clone,
 {
     // A bug must still end in one line, not a backtrace (the previous hook is restored after,
-    // for callers such as Python that have their own).
+    // for callers such as Python that have their own). The hook is process-wide: calls from
+    // several threads take turns, so that none restores another's hook mid-run.
+    static ONE_AT_A_TIME: std::sync::Mutex<()> = std::sync::Mutex::new(());
+    let _turn = ONE_AT_A_TIME
+        .lock()
+        .unwrap_or_else(std::sync::PoisonError::into_inner);
     let previous = std::panic::take_hook();
     std::panic::set_hook(Box::new(|info| {
         let msg = info.to_string().replace('\n', " ");
