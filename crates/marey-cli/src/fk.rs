@@ -20,11 +20,9 @@
 //! Every output is written atomically (temporary file in the same directory, then renamed).
 
 use std::fmt::Write as _;
-use std::io::IsTerminal;
 use std::path::Path;
 
 use anyhow::Result;
-use indicatif::{ProgressBar, ProgressStyle};
 use marey::f64::anim::{local_to_model_batch, Transform};
 use marey::f64::Mat4;
 use serde_json::json;
@@ -85,18 +83,7 @@ pub fn positions(
         }
     };
     let nf = times.len();
-    let bar = if nf * nj >= LONG_WORK && std::io::stderr().is_terminal() {
-        let b = ProgressBar::new(nf as u64);
-        if let Ok(style) =
-            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames ({eta})")
-        {
-            b.set_style(style.progress_chars("=> "));
-        }
-        b.set_message("fk");
-        b
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = crate::frame_progress(nf, "fk", nf * nj >= LONG_WORK);
     let mut values = vec![0.0; nf * nj * 3];
     let mut local = vec![Transform::IDENTITY; CHUNK.min(nf) * nj];
     let mut world = vec![Mat4::IDENTITY; CHUNK.min(nf) * nj];

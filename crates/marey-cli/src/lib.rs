@@ -143,19 +143,8 @@ enum Command {
         /// The clip, by name or index (default: the first clip; the rest pose without clips).
         #[arg(long, value_name = "NAME|INDEX")]
         clip: Option<String>,
-        /// Clip time in seconds (one pose; required when the file has clips unless --fps is
-        /// given; a time outside the clip is clamped into it, with a note).
-        #[arg(long, value_name = "T", allow_negative_numbers = true)]
-        time: Option<f64>,
-        /// Pose frames at this rate over the clip instead (the end included).
-        #[arg(long, value_name = "F", allow_negative_numbers = true)]
-        fps: Option<f64>,
-        /// With --fps: the first frame's time (default 0).
-        #[arg(long, value_name = "A", allow_negative_numbers = true)]
-        from: Option<f64>,
-        /// With --fps: the last frame's time (default the clip's end).
-        #[arg(long, value_name = "B", allow_negative_numbers = true)]
-        to: Option<f64>,
+        #[command(flatten)]
+        frames: FrameArgs,
         /// Skinning method: linear blend, dual quaternion, centres of rotation.
         #[arg(long, value_name = "lbs|dqs|cor", default_value = "lbs")]
         method: String,
@@ -330,6 +319,136 @@ pub fn clip_time(
     Ok(clamped)
 }
 
+/// The frames a command poses or draws (`skin`, `render`): one at `--time T`, or every `1 / F`
+/// seconds with `--fps F` from `--from A` (default 0) to `--to B` (default the clip's end), the
+/// end included ([`marey::f64::anim::frame_times`]).
+#[derive(clap::Args, Debug, Default)]
+pub struct FrameArgs {
+    /// One frame at this clip time in seconds (clamped into the clip, with a note; this or
+    /// --fps is needed when the file has clips).
+    #[arg(long, value_name = "T", allow_negative_numbers = true)]
+    pub time: Option<f64>,
+    /// Frames at this many per second, from --from to --to (the end included).
+    #[arg(long, value_name = "F", allow_negative_numbers = true)]
+    pub fps: Option<f64>,
+    /// With --fps: the first frame's time (default 0).
+    #[arg(long, value_name = "A", allow_negative_numbers = true)]
+    pub from: Option<f64>,
+    /// With --fps: the last frame's time (default the clip's end).
+    #[arg(long, value_name = "B", allow_negative_numbers = true)]
+    pub to: Option<f64>,
+}
+
+impl FrameArgs {
+    /// The frame times over clip `clip` of `scene` (`None`: the rest pose, one frame at 0).
+    /// Times outside the clip are clamped into it with a note.
+    ///
+    /// # Errors
+    /// A user error naming `path` for non-finite times, `--time` with `--fps`, `--from`/`--to`
+    /// without `--fps`, `--from` after `--to`, neither option on a file with clips, or more than
+    /// `max_frames` frames.
+    pub fn times(
+        &self,
+        scene: &marey_io::Scene,
+        path: &Path,
+        clip: Option<usize>,
+        max_frames: f64,
+    ) -> anyhow::Result<Vec<f64>> {
+        let a = self;
+        for (name, v) in [("--time", a.time), ("--from", a.from), ("--to", a.to)] {
+            if let Some(t) = v {
+                check_time(path, t).map_err(|_| {
+                    user_error(
+                        path,
+                        format!("{name} {}: expected a finite number of seconds", seconds(t)),
+                    )
+                })?;
+            }
+        }
+        let Some(step) = frame_time(path, a.fps)? else {
+            if a.from.is_some() || a.to.is_some() {
+                return Err(user_error(path, "--from and --to go with --fps F"));
+            }
+            if a.time.is_none() && clip.is_some() {
+                return Err(user_error(
+                    path,
+                    format!(
+                        "--time T is required (one frame), or --fps F (frames over the clip): \
+                         the file has {}",
+                        count(scene.clips.len(), "clip")
+                    ),
+                ));
+            }
+            return Ok(vec![clip_time(scene, path, clip, a.time)?]);
+        };
+        if a.time.is_some() {
+            return Err(user_error(
+                path,
+                "--time and --fps: give one, not both (a single frame at --time, or frames at \
+                 --fps)",
+            ));
+        }
+        let end = clip.map_or(0.0, |c| scene.clips[c].duration());
+        let clamp = |name: &str, t: f64| {
+            let c = t.clamp(0.0, end);
+            if c != t {
+                eprintln!(
+                    "marey: note: {}: {name} {} is outside the clip (0 to {} s): clamped to {} s",
+                    path.display(),
+                    seconds(t),
+                    seconds(end),
+                    seconds(c)
+                );
+            }
+            c
+        };
+        if let (Some(from), Some(to)) = (a.from, a.to) {
+            if to < from {
+                return Err(user_error(
+                    path,
+                    format!(
+                        "--from {} is after --to {}: expected from <= to",
+                        seconds(from),
+                        seconds(to)
+                    ),
+                ));
+            }
+        }
+        let from = clamp("--from", a.from.unwrap_or(0.0));
+        let to = clamp("--to", a.to.unwrap_or(end)).max(from);
+        let rate = 1.0 / step;
+        let frames = (to - from) * rate + 2.0;
+        if frames > max_frames {
+            return Err(user_error(
+                path,
+                format!(
+                    "{frames:.0} frames at {rate} fps over {} s is too many (at most {max_frames})",
+                    seconds(to - from)
+                ),
+            ));
+        }
+        Ok(marey::f64::anim::frame_times(from, to, rate))
+    }
+}
+
+/// A progress bar over `frames` frames named `what` on stderr when `show` and stderr is a
+/// terminal, else a hidden one (scripts and tests see nothing).
+#[must_use]
+pub fn frame_progress(frames: usize, what: &'static str, show: bool) -> indicatif::ProgressBar {
+    use std::io::IsTerminal;
+    if !(show && std::io::stderr().is_terminal()) {
+        return indicatif::ProgressBar::hidden();
+    }
+    let b = indicatif::ProgressBar::new(frames as u64);
+    if let Ok(style) =
+        indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames ({eta})")
+    {
+        b.set_style(style.progress_chars("=> "));
+    }
+    b.set_message(what);
+    b
+}
+
 /// A user error naming the file: `<file>: <problem>`.
 pub fn user_error(path: &Path, problem: impl std::fmt::Display) -> anyhow::Error {
     anyhow!("{}: {problem}", path.display())
@@ -462,22 +581,14 @@ fn run(command: Command) -> anyhow::Result<()> {
         Command::Skin {
             file,
             clip,
-            time,
-            fps,
-            from,
-            to,
+            frames,
             method,
             format,
             out: dest,
         } => skin::run(
             &file,
             clip.as_deref(),
-            &skin::Frames {
-                time,
-                fps,
-                from,
-                to,
-            },
+            &frames,
             &method,
             format,
             dest.as_deref(),

@@ -6,16 +6,12 @@
 //! clip's start and end and are clamped into it). Every frame is rendered before anything is
 //! written, and every file is written atomically, so a failure leaves no partial output.
 
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
 
 use anyhow::Result;
-use indicatif::{ProgressBar, ProgressStyle};
 use marey_render::{CameraSpec, Options, Renderer, Show};
 
-use crate::{
-    check_time, clip_time, count, frame_time, io_error, load, pick_clip, seconds, user_error,
-};
+use crate::{count, io_error, load, pick_clip, seconds, user_error};
 
 /// The arguments of `marey render`.
 #[derive(clap::Args)]
@@ -25,18 +21,8 @@ pub struct RenderArgs {
     /// The clip, by name or index (default: the first clip; the rest pose without clips).
     #[arg(long, value_name = "NAME|INDEX")]
     clip: Option<String>,
-    /// One frame at this clip time in seconds (clamped into the clip, with a note).
-    #[arg(long, value_name = "T", allow_negative_numbers = true)]
-    time: Option<f64>,
-    /// Frames at this many per second, from --from to --to.
-    #[arg(long, value_name = "F", allow_negative_numbers = true)]
-    fps: Option<f64>,
-    /// With --fps: the first frame's time (default the clip's start).
-    #[arg(long, value_name = "A", allow_negative_numbers = true)]
-    from: Option<f64>,
-    /// With --fps: the last frame's time (default the clip's end).
-    #[arg(long, value_name = "B", allow_negative_numbers = true)]
-    to: Option<f64>,
+    #[command(flatten)]
+    frames: crate::FrameArgs,
     /// Output: a .png (one frame), a .gif (animated, looping) or a folder of numbered PNGs
     /// (frame_0000.png, ...), written atomically.
     #[arg(long, value_name = "PATH")]
@@ -127,82 +113,6 @@ fn output(path: &Path) -> Result<Output> {
     Ok(out)
 }
 
-/// The frame times: `--time`, or `--fps` with `--from` and `--to` clamped into the clip.
-fn times(scene: &marey_io::Scene, a: &RenderArgs, clip: Option<usize>) -> Result<Vec<f64>> {
-    let path = a.file.as_path();
-    for (name, v) in [("--time", a.time), ("--from", a.from), ("--to", a.to)] {
-        if let Some(t) = v {
-            check_time(path, t).map_err(|_| {
-                user_error(
-                    path,
-                    format!("{name} {}: expected a finite number of seconds", seconds(t)),
-                )
-            })?;
-        }
-    }
-    let Some(step) = frame_time(path, a.fps)? else {
-        if a.from.is_some() || a.to.is_some() {
-            return Err(user_error(path, "--from and --to go with --fps F"));
-        }
-        if a.time.is_none() && clip.is_some() {
-            return Err(user_error(
-                path,
-                format!(
-                    "give --time T (one frame) or --fps F (frames over the clip): the file has {}",
-                    count(scene.clips.len(), "clip")
-                ),
-            ));
-        }
-        return Ok(vec![clip_time(scene, path, clip, a.time)?]);
-    };
-    if a.time.is_some() {
-        return Err(user_error(
-            path,
-            "--time and --fps: give one (a single frame at --time, or frames at --fps)",
-        ));
-    }
-    let end = clip.map_or(0.0, |c| scene.clips[c].duration());
-    let clamp = |name: &str, t: f64| {
-        let c = t.clamp(0.0, end);
-        if c != t {
-            eprintln!(
-                "marey: note: {}: {name} {} is outside the clip (0 to {} s): clamped to {} s",
-                path.display(),
-                seconds(t),
-                seconds(end),
-                seconds(c)
-            );
-        }
-        c
-    };
-    if let (Some(from), Some(to)) = (a.from, a.to) {
-        if to < from {
-            return Err(user_error(
-                path,
-                format!(
-                    "--from {} is after --to {}: expected from <= to",
-                    seconds(from),
-                    seconds(to)
-                ),
-            ));
-        }
-    }
-    let from = clamp("--from", a.from.unwrap_or(0.0));
-    let to = clamp("--to", a.to.unwrap_or(end)).max(from);
-    let rate = 1.0 / step;
-    let frames = (to - from) * rate + 2.0;
-    if frames > 100_000.0 {
-        return Err(user_error(
-            path,
-            format!(
-                "{frames:.0} frames at {rate} fps over {} s is too many to render",
-                seconds(to - from)
-            ),
-        ));
-    }
-    Ok(marey::f64::anim::frame_times(from, to, rate))
-}
-
 /// Runs `marey render`.
 pub fn run(a: &RenderArgs) -> Result<()> {
     let path = a.file.as_path();
@@ -221,7 +131,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
         None => Show::default_for(&scene),
     };
     let clip = pick_clip(&scene, path, a.clip.as_deref())?;
-    let times = times(&scene, a, clip)?;
+    let times = a.frames.times(&scene, path, clip, 100_000.0)?;
     if let Output::Png(p) = &out {
         if times.len() > 1 {
             return Err(user_error(
@@ -243,18 +153,7 @@ pub fn run(a: &RenderArgs) -> Result<()> {
     };
     let renderer =
         Renderer::new(&scene, clip, &times, &options).map_err(|e| user_error(path, e))?;
-    let bar = if times.len() > 1 && std::io::stderr().is_terminal() {
-        let b = ProgressBar::new(times.len() as u64);
-        if let Ok(style) =
-            ProgressStyle::with_template("{msg} [{bar:40}] {pos}/{len} frames ({eta})")
-        {
-            b.set_style(style.progress_chars("=> "));
-        }
-        b.set_message("render");
-        b
-    } else {
-        ProgressBar::hidden()
-    };
+    let bar = crate::frame_progress(times.len(), "render", times.len() > 1);
     let frames = renderer
         .frames_with_progress(&times, &|| bar.inc(1))
         .map_err(|e| user_error(path, e))?;

@@ -18,10 +18,7 @@ use std::path::Path;
 use anyhow::Result;
 use marey::f64::Vec3;
 
-use crate::{
-    check_extension, check_time, clip_time, count, load, pick_clip, user_error, written_line,
-    Format,
-};
+use crate::{check_extension, count, load, pick_clip, user_error, written_line, Format};
 
 /// One deformed primitive.
 pub struct Posed {
@@ -197,55 +194,6 @@ fn table(posed: &[Posed], out: &mut impl Write) -> Result<()> {
     Ok(())
 }
 
-/// Which times `marey skin` poses: `--time T`, or `--fps F` from `--from` (default 0) to `--to`
-/// (default the clip's end) with the end included; neither: the rest pose of a file without
-/// clips.
-pub struct Frames {
-    /// `--time`.
-    pub time: Option<f64>,
-    /// `--fps`.
-    pub fps: Option<f64>,
-    /// `--from`.
-    pub from: Option<f64>,
-    /// `--to`.
-    pub to: Option<f64>,
-}
-
-impl Frames {
-    fn times(&self, scene: &marey_io::Scene, path: &Path, clip: Option<usize>) -> Result<Vec<f64>> {
-        let duration = clip.map_or(0.0, |c| scene.clips[c].duration());
-        match (self.time, self.fps) {
-            (Some(_), Some(_)) => Err(user_error(path, "give --time or --fps, not both")),
-            (Some(t), None) => {
-                if self.from.is_some() || self.to.is_some() {
-                    return Err(user_error(
-                        path,
-                        "--from and --to go with --fps, not --time",
-                    ));
-                }
-                check_time(path, t)?;
-                Ok(vec![clip_time(scene, path, clip, Some(t))?])
-            }
-            (None, Some(fps)) => {
-                let dt = crate::frame_time(path, Some(fps))?.unwrap_or(1.0);
-                let from = self.from.unwrap_or(0.0);
-                let to = self.to.unwrap_or(duration);
-                check_time(path, from)?;
-                check_time(path, to)?;
-                if to < from {
-                    return Err(user_error(
-                        path,
-                        format!("--from {from} is after --to {to}"),
-                    ));
-                }
-                let times = marey_io::frame_times(to - from, dt, path).map_err(crate::io_error)?;
-                Ok(times.into_iter().map(|t| from + t).collect())
-            }
-            (None, None) => Ok(vec![clip_time(scene, path, clip, None)?]),
-        }
-    }
-}
-
 /// `dest` for frame `f` of `n`: `dest` itself for one frame, else `<stem>_<f>.<ext>` beside
 /// it, `f` with as many digits as the last frame's (at least four).
 fn frame_path(dest: &Path, f: usize, n: usize) -> std::path::PathBuf {
@@ -262,7 +210,7 @@ fn frame_path(dest: &Path, f: usize, n: usize) -> std::path::PathBuf {
 pub fn run(
     path: &Path,
     clip: Option<&str>,
-    frames: &Frames,
+    frames: &crate::FrameArgs,
     method: &str,
     format: Option<Format>,
     dest: Option<&Path>,
@@ -278,7 +226,7 @@ pub fn run(
         return Err(user_error(path, "the file has no meshes to deform"));
     }
     let clip = pick_clip(&scene, path, clip)?;
-    let times = frames.times(&scene, path, clip)?;
+    let times = frames.times(&scene, path, clip, 1e7)?;
     let posed = pose_surfaces(&scene, path, clip, &times, method)?;
     if let (Some(d), Some(ext)) = (dest, ext) {
         if marey_io::same_file(path, d) {
