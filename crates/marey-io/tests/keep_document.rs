@@ -4,6 +4,7 @@
 //! indices and repacked buffers compare equal when the data is the same.
 
 mod common;
+mod raw_gltf;
 
 use std::path::Path;
 
@@ -11,65 +12,18 @@ use common::{b64, validate, validator};
 use marey_io::SaveOptions;
 use serde_json::{json, Value};
 
-/// The JSON and binary chunk of a `.glb`, or the JSON of a `.gltf` and its buffers' bytes.
+/// The document's JSON and every buffer's bytes, by the tests' own reader.
 fn read_doc(path: &Path) -> (Value, Vec<Vec<u8>>) {
-    let bytes = std::fs::read(path).unwrap();
-    if bytes.starts_with(b"glTF") {
-        let u32_at = |i: usize| u32::from_le_bytes(bytes[i..i + 4].try_into().unwrap()) as usize;
-        let jlen = u32_at(12);
-        let json: Value = serde_json::from_slice(&bytes[20..20 + jlen]).unwrap();
-        let bstart = 20 + jlen;
-        let bin = if bstart + 8 <= bytes.len() {
-            let blen = u32_at(bstart);
-            bytes[bstart + 8..bstart + 8 + blen].to_vec()
-        } else {
-            Vec::new()
-        };
-        let mut buffers = vec![bin];
-        for b in json["buffers"].as_array().into_iter().flatten().skip(1) {
-            buffers.push(uri_bytes(path, b["uri"].as_str().unwrap()));
-        }
-        (json, buffers)
-    } else {
-        let json: Value = serde_json::from_slice(&bytes).unwrap();
-        let buffers = json["buffers"]
-            .as_array()
-            .into_iter()
-            .flatten()
-            .map(|b| uri_bytes(path, b["uri"].as_str().unwrap()))
-            .collect();
-        (json, buffers)
-    }
+    let r = raw_gltf::raw(path);
+    (r.doc, r.buffers)
 }
 
 fn uri_bytes(doc: &Path, uri: &str) -> Vec<u8> {
     if let Some(rest) = uri.strip_prefix("data:") {
         let body = rest.split_once(',').unwrap().1;
-        return decode_b64(body);
+        return raw_gltf::b64_decode(body);
     }
     std::fs::read(doc.parent().unwrap().join(uri)).unwrap()
-}
-
-fn decode_b64(s: &str) -> Vec<u8> {
-    let val = |c: u8| match c {
-        b'A'..=b'Z' => c - b'A',
-        b'a'..=b'z' => c - b'a' + 26,
-        b'0'..=b'9' => c - b'0' + 52,
-        b'+' => 62,
-        _ => 63,
-    };
-    let digits: Vec<u8> = s.bytes().filter(|&c| c != b'=').map(val).collect();
-    let mut out = Vec::new();
-    for c in digits.chunks(4) {
-        let n = c
-            .iter()
-            .enumerate()
-            .fold(0u32, |n, (i, &d)| n | (u32::from(d) << (18 - 6 * i)));
-        for i in 0..c.len() - 1 {
-            out.push((n >> (16 - 8 * i)) as u8);
-        }
-    }
-    out
 }
 
 fn view_bytes(doc: &Value, buffers: &[Vec<u8>], v: usize) -> Vec<u8> {

@@ -197,42 +197,16 @@ fn mismatch(root: &Value, skeleton: &Skeleton, skins: &[Skin]) -> Option<String>
     None
 }
 
-/// Every accessor index the document refers to: meshes, skins, animations, GPU instancing.
+/// Every accessor index the document refers to (the places [`for_each_accessor_ref`] visits).
 fn accessors_in_use(root: &Value) -> BTreeSet<usize> {
     let mut used = BTreeSet::new();
-    let add_map = |m: &Value, used: &mut BTreeSet<usize>| {
-        for v in m.as_object().into_iter().flat_map(|o| o.values()) {
-            used.extend(index(v));
-        }
-    };
-    for mesh in root["meshes"].as_array().into_iter().flatten() {
-        for p in mesh["primitives"].as_array().into_iter().flatten() {
-            add_map(&p["attributes"], &mut used);
-            used.extend(index(&p["indices"]));
-            for t in p["targets"].as_array().into_iter().flatten() {
-                add_map(t, &mut used);
-            }
-        }
-    }
-    for s in root["skins"].as_array().into_iter().flatten() {
-        used.extend(index(&s["inverseBindMatrices"]));
-    }
-    for a in root["animations"].as_array().into_iter().flatten() {
-        for s in a["samplers"].as_array().into_iter().flatten() {
-            used.extend(index(&s["input"]));
-            used.extend(index(&s["output"]));
-        }
-    }
-    for n in root["nodes"].as_array().into_iter().flatten() {
-        add_map(
-            &n["extensions"]["EXT_mesh_gpu_instancing"]["attributes"],
-            &mut used,
-        );
-    }
+    let mut copy = root.clone();
+    for_each_accessor_ref(&mut copy, &mut |v| used.extend(index(v)));
     used
 }
 
-/// Every accessor reference of the document, for renumbering.
+/// Every accessor reference of the document: meshes (attributes, indices, morph targets), skins,
+/// animation samplers and GPU instancing.
 fn for_each_accessor_ref(root: &mut Value, f: &mut dyn FnMut(&mut Value)) {
     let map = |m: &mut Value, f: &mut dyn FnMut(&mut Value)| {
         for v in m.as_object_mut().into_iter().flat_map(|o| o.values_mut()) {
